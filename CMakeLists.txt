@@ -47,7 +47,10 @@ endif()
 # --- developer flags for the project's own targets (not installed) -------------------------
 add_library(kpo_dev_flags INTERFACE)
 target_compile_options(kpo_dev_flags INTERFACE
-  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion)
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion
+  # GCC 12-13 report -Wrestrict inside libstdc++'s std::string at -O3 (GCC bug 105329, a false
+  # positive in operator+ of short strings); the release preset builds with -O3 and -Werror.
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,14>>:-Wno-restrict>)
 target_compile_definitions(kpo_dev_flags INTERFACE $<$<NOT:$<CONFIG:Release>>:KPO_ENABLE_ASSERTS>)
 if(KPO_SANITIZE)
   target_compile_options(kpo_dev_flags INTERFACE -fsanitize=address,undefined
