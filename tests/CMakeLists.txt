@@ -31,6 +31,8 @@ foreach(layer IN LISTS KPO_TEST_LAYERS)
     KPO_SHARED_DATA_DIR="${KPO_SHARED_DATA_DIR}"
     KPO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   catch_discover_tests(${_exe} TEST_PREFIX "${layer}: " PROPERTIES LABELS ${layer})
+  add_test(NAME names.${layer} COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${_exe}>
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/names/check_test_names.cmake)
 endforeach()
 
 if(KPO_OPENCV_FOUND AND TARGET kpo_test_vision)

@@ -84,7 +84,7 @@ TEST_CASE("Start-terminal Cross move: the reversed rope gives the mirrored param
   CHECK(c.length == Approx(0.1 / 1.45).margin(1e-9));
 }
 
-TEST_CASE("Argument is in (-180, 180] and follows the terminal's heading", "[planning][property]") {
+TEST_CASE("Argument is over -180 and at most 180 and follows the terminal's heading", "[planning][property]") {
   // The end terminal crosses segment 1 (along +x) at x = 0.5 heading at angle `a`.
   for (int a : {-179, -135, -90, -30, 30, 90, 135, 180}) {
     const double r = a * M_PI / 180.0;

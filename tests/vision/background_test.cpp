@@ -68,7 +68,7 @@ TEST_CASE("background frame: exact on a clean frame, close on a noisy one",
   CHECK(differing(m, rope) < 20);
 }
 
-TEST_CASE("table model: the dominant colour is the table; height alone finds a camouflaged rope",
+TEST_CASE("table model: the dominant colour is the table, and height alone finds a camouflaged rope",
           "[vision][background][example]") {
   std::mt19937 rng(4);
   const image_u8 rope = rope_shape(120, 90, 4);
