@@ -273,6 +273,83 @@ TEST_CASE("pipeline errors name the problem and the pixel", "[vision][pipeline][
                                100 + 90 * std::cos(a), 100 + 90 * std::sin(a), 4);
   CHECK_THROWS_WITH(kpo::trace_mask(star),
                     Catch::Contains("three strands") || Catch::Contains("more than two rope ends"));
+  // One rope passing three times through one point (strands 60° apart, joined by loops
+  // outside): thinning makes it two 4-way points a pixel apart.
+  {
+    const Eigen::Vector2d c(130, 130);
+    auto at = [&](double deg, double r) {
+      return Eigen::Vector2d(c + r * Eigen::Vector2d(std::cos(deg * 3.14159265358979 / 180),
+                                                     std::sin(deg * 3.14159265358979 / 180)));
+    };
+    std::vector<Eigen::Vector2d> p;
+    auto seg = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+      const int n = static_cast<int>((b - a).norm() * 2);
+      for (int i = 0; i < n; ++i) p.push_back(a + (b - a) * (static_cast<double>(i) / n));
+    };
+    auto arc = [&](double r, double d0, double d1) {
+      const int n = static_cast<int>(std::abs(d1 - d0) * 3.14159265358979 / 180 * r * 2);
+      for (int i = 0; i < n; ++i) p.push_back(at(d0 + (d1 - d0) * i / n, r));
+    };
+    seg(at(180, 110), at(180, 60));
+    seg(at(180, 60), at(0, 60));
+    seg(at(0, 60), at(0, 85));
+    arc(85, 0, -120);
+    seg(at(240, 85), at(240, 60));
+    seg(at(240, 60), at(60, 60));
+    seg(at(60, 60), at(60, 85));
+    arc(85, 60, 120);
+    seg(at(120, 85), at(120, 60));
+    seg(at(120, 60), at(300, 60));
+    seg(at(300, 60), at(300, 115));
+    p.push_back(at(300, 115));
+    const auto toy = kpo::test::draw_toy_rope(p, 4, 260, 260);
+    CHECK_THROWS_WITH(kpo::trace_mask(toy.mask), Catch::Contains("a crossing of three strands") &&
+                                                     Catch::Contains("(130, 131)"));
+  }
+  // The same three passes moved apart into a triangle: each strand `h` px off the centre. At
+  // h = 20 the triangle's hole is a few pixels wide and its three crossings are joined pairwise
+  // by segments shorter than 2.5 rope widths: rejected, the order of the passes is not in the
+  // picture. At h = 26 the hole is open: three ordinary crossings (an R3 triangle), and the
+  // tail crossing the first loop.
+  for (const double h : {20.0, 26.0}) {
+    CAPTURE(h);
+    const Eigen::Vector2d c(130, 130);
+    const double pi = 3.14159265358979;
+    auto at = [&](double deg, double r) {
+      return Eigen::Vector2d(c + r * Eigen::Vector2d(std::cos(deg * pi / 180), std::sin(deg * pi / 180)));
+    };
+    auto off = [&](double deg) {  // the strand at `deg` shifted 5 px to its left
+      return Eigen::Vector2d(h * Eigen::Vector2d(-std::sin(deg * pi / 180), std::cos(deg * pi / 180)));
+    };
+    std::vector<Eigen::Vector2d> p;
+    auto seg = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+      const int n = static_cast<int>((b - a).norm() * 2);
+      for (int i = 0; i < n; ++i) p.push_back(a + (b - a) * (static_cast<double>(i) / n));
+    };
+    auto arc = [&](double r, double d0, double d1) {
+      const int n = static_cast<int>(std::abs(d1 - d0) * pi / 180 * r * 2);
+      for (int i = 0; i < n; ++i) p.push_back(at(d0 + (d1 - d0) * i / n, r));
+    };
+    seg(at(180, 110) + off(0), at(180, 60) + off(0));
+    seg(at(180, 60) + off(0), at(0, 60) + off(0));
+    seg(at(0, 60) + off(0), at(0, 85));
+    arc(85, 0, -120);
+    seg(at(240, 85), at(240, 60) + off(60));
+    seg(at(240, 60) + off(60), at(60, 60) + off(60));
+    seg(at(60, 60) + off(60), at(60, 85));
+    arc(85, 60, 120);
+    seg(at(120, 85), at(120, 60) + off(300));
+    seg(at(120, 60) + off(300), at(300, 60) + off(300));
+    seg(at(300, 60) + off(300), at(300, 115) + off(300));
+    p.push_back(at(300, 115) + off(300));
+    const auto toy = kpo::test::draw_toy_rope(p, 4, 260, 260);
+    if (h < 25)
+      CHECK_THROWS_WITH(kpo::trace_mask(toy.mask),
+                        Catch::Contains("a crossing of three strands") &&
+                            Catch::Contains("three crossings closer than the rope allows"));
+    else
+      CHECK(kpo::trace_mask(toy.mask).rope.crossings.size() == 4);  // and the tail over a loop
+  }
   // A closed ring: no ends.
   image_u8 ring(120, 120);
   kpo::test::draw_disc(ring, 60, 60, 40);

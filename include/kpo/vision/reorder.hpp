@@ -39,9 +39,13 @@ struct reorder_options {
   double tip_extension = 1.5;
   /// Half-width of the moving average that smooths the chain's pixel staircase.
   double smoothing = 0.3;
-  /// A junction that is not a crossing is reported as a crossing of three strands when the
-  /// junctions within this distance of it have six branches between them.
+  /// Three strands through one place: a junction that is not a crossing is reported as such
+  /// when the junctions within this distance of it have six branches between them, and three
+  /// crossings joined pairwise by segments shorter than this are too.
   double three_strands = 2.5;
+  /// Two crossings joined by a segment shorter than this are one place where three strands
+  /// meet (two strands crossing a third cannot be closer than a rope width without overlapping).
+  double min_crossing_gap = 1.0;
 };
 
 /// A crossing found by stage 8.
@@ -183,7 +187,9 @@ inline int branches_near(const skeleton_graph& g, const std::vector<int>& deg, s
 /// Complexity O(points · segments + chain length).
 /// @throws invalid_image naming the pixel: no rope ends (a closed loop), more than two ends, a
 /// junction that is not a crossing (three, five or more branches, or four that do not pair
-/// into two straight strands), a crossing of three strands (six branches), or strands that the
+/// into two straight strands), a crossing of three strands (six branches, two crossings closer
+/// than `min_crossing_gap`·w, or three joined pairwise closer than `three_strands`·w), or
+/// strands that the
 /// trace from the start never reaches (a second, closed rope through the crossings).
 [[nodiscard]] inline traced_rope reorder(const skeleton_graph& g, const view_u8& mask,
                                          double rope_width, const reorder_options& opt = {},
@@ -310,6 +316,53 @@ inline int branches_near(const skeleton_graph& g, const std::vector<int>& deg, s
     tc.centre = ci.centre;
     tc.sin_angle = sin_angle;
     rope.crossings.push_back(tc);
+  }
+
+  // Three strands through one place thin into three crossings joined pairwise by short
+  // segments (a tiny triangle); which way round the triangle goes is not in the picture.
+  {
+    // Two crossings closer than a rope width: the strands crossing the same strand there would
+    // overlap each other — three strands meet there (thinning splits them into two 4-way points).
+    for (const auto& sg : g.segments)
+      if (sg.from != sg.to && sg.length < opt.min_crossing_gap * w &&
+          g.points[static_cast<std::size_t>(sg.from)].kind == skeleton_point_kind::junction &&
+          g.points[static_cast<std::size_t>(sg.to)].kind == skeleton_point_kind::junction) {
+        const Eigen::Vector2d at = 0.5 * (g.points[static_cast<std::size_t>(sg.from)].centre +
+                                          g.points[static_cast<std::size_t>(sg.to)].centre);
+        detail::raise<invalid_image>("a crossing of three strands at pixel " +
+                                     pixel_text(at.x(), at.y()) +
+                                     " (two crossings closer than a rope width)");
+      }
+    // Short segments by end point, and the set of point pairs they join: every triangle of
+    // short segments is found from its corners in O(Σ degree²).
+    const double short_len = opt.three_strands * w;
+    std::vector<std::vector<int>> near(g.points.size());
+    std::vector<std::pair<int, int>> joined;
+    for (const auto& sg : g.segments)
+      if (sg.from != sg.to && sg.length < short_len) {
+        near[static_cast<std::size_t>(sg.from)].push_back(sg.to);
+        near[static_cast<std::size_t>(sg.to)].push_back(sg.from);
+        joined.emplace_back(std::min(sg.from, sg.to), std::max(sg.from, sg.to));
+      }
+    std::sort(joined.begin(), joined.end());
+    for (std::size_t c = 0; c < near.size(); ++c) {
+      const auto& nb = near[c];
+      for (std::size_t x = 0; x < nb.size(); ++x)
+        for (std::size_t y = x + 1; y < nb.size(); ++y) {
+          const int u = nb[x], v = nb[y];
+          if (u == v || u == static_cast<int>(c) || v == static_cast<int>(c)) continue;
+          if (!std::binary_search(joined.begin(), joined.end(),
+                                  std::pair{std::min(u, v), std::max(u, v)}))
+            continue;
+          const Eigen::Vector2d at = (g.points[c].centre +
+                                      g.points[static_cast<std::size_t>(u)].centre +
+                                      g.points[static_cast<std::size_t>(v)].centre) /
+                                     3.0;
+          detail::raise<invalid_image>("a crossing of three strands at pixel " +
+                                       pixel_text(at.x(), at.y()) +
+                                       " (three crossings closer than the rope allows)");
+        }
+    }
   }
 
   // The start terminal.
