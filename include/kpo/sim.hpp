@@ -8,3 +8,4 @@
 #include "kpo/sim/synthetic_source.hpp"
 #include "kpo/sim/demonstration.hpp"
 #include "kpo/sim/knot_demonstrations.hpp"
+#include "kpo/sim/plan_check.hpp"

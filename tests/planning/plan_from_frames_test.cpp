@@ -8,8 +8,8 @@
 
 #include "kpo/sim/demonstration.hpp"
 #include "kpo/sim/knot_demonstrations.hpp"
+#include "kpo/sim/plan_check.hpp"
 #include "kpo/sim/rope_renderer.hpp"
-#include "planning_checks.hpp"
 
 namespace {
 
@@ -47,7 +47,7 @@ TEST_CASE("Rendered random demonstrations give exactly the generated plans",
     const auto frames = kpo::render_demonstration(d, ren, 100 * seed);
     const auto r = kpo::plan_from_frames(views_of(frames), o.cam, options_for(d));
     REQUIRE(r.ok());
-    CHECK(kpo_test::plan_mismatch(r.plan, d) == "");
+    CHECK(kpo::plan_mismatch(r.plan, d).value_or("") == "");
   }
 }
 
@@ -60,7 +60,7 @@ TEST_CASE("Rendered bundled knots: the overhand is a trefoil, the figure-eight 4
     const auto frames = kpo::render_demonstration(b.demo, ren, 7);
     const auto r = kpo::plan_from_frames(views_of(frames), o.cam, options_for(b.demo));
     REQUIRE(r.ok());
-    CHECK(kpo_test::plan_mismatch(r.plan, b.demo) == "");
+    CHECK(kpo::plan_mismatch(r.plan, b.demo).value_or("") == "");
     REQUIRE(r.plan.knot);
     REQUIRE(r.plan.knot->name);
     CHECK(*r.plan.knot->name == b.knot);

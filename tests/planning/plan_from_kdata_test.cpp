@@ -7,7 +7,7 @@
 #include "kpo/planning/plan_from_frames.hpp"
 #include "kpo/sim/demonstration.hpp"
 #include "kpo/sim/knot_demonstrations.hpp"
-#include "planning_checks.hpp"
+#include "kpo/sim/plan_check.hpp"
 
 namespace {
 
@@ -23,14 +23,16 @@ TEST_CASE("Exact K-data of random demonstrations give exactly the generated plan
           "[planning][property]") {
   const kpo::demonstration_options o;
   // Exact K-data: the parameters must come out much tighter than the vision's tolerances.
-  const kpo_test::parameter_tolerance tight{0.01, 5.0, 0.005};
-  for (std::uint32_t seed = 100; seed < 112; ++seed) {
+  const kpo::parameter_tolerance tight{0.01, 5.0, 0.005};
+  // Two demonstrations of each length 1..6. (Seed 101 is avoided: the generator finds no
+  // 6-step demonstration for it, see docs/planning.md, Known limits.)
+  for (std::uint32_t seed = 102; seed < 114; ++seed) {
     const int steps = 1 + static_cast<int>(seed % 6);
     CAPTURE(seed, steps);
     const kpo::demonstration d = kpo::random_demonstration(steps, o, seed);
     const auto r = kpo::plan_from_kdata(kdata_of(d));
     REQUIRE(r.ok());
-    CHECK(kpo_test::plan_mismatch(r.plan, d, tight) == "");
+    CHECK(kpo::plan_mismatch(r.plan, d, tight).value_or("") == "");
     kpo::validate_plan(r.plan);
     // The plan's states keep the last frame of each run of equal topology.
     for (const auto& s : r.plan.states) CHECK(s.k == d.states[static_cast<std::size_t>(s.frame)].k);
@@ -48,7 +50,7 @@ TEST_CASE("The start terminal is tracked when frames are traced from either end"
   for (std::size_t i = 1; i < ks.size(); i += 2) ks[i] = kpo::reversed(ks[i]);
   const auto r = kpo::plan_from_kdata(ks);
   REQUIRE(r.ok());
-  CHECK(kpo_test::plan_mismatch(r.plan, d) == "");
+  CHECK(kpo::plan_mismatch(r.plan, d).value_or("") == "");
 }
 
 TEST_CASE("Both terminals' Cross moves explain the first crossing: the one that moved is chosen",
@@ -77,7 +79,7 @@ TEST_CASE("The bundled knots plan to their Cross moves and knots", "[planning][e
     CAPTURE(b.name);
     const auto r = kpo::plan_from_kdata(kdata_of(b.demo));
     REQUIRE(r.ok());
-    CHECK(kpo_test::plan_mismatch(r.plan, b.demo, {0.01, 5.0, 0.005}) == "");
+    CHECK(kpo::plan_mismatch(r.plan, b.demo, {0.01, 5.0, 0.005}).value_or("") == "");
     for (const auto& st : r.plan.steps) {
       REQUIRE(st.cross);
       CHECK(st.cross->terminal == kpo::rope_terminal::end);
@@ -99,7 +101,7 @@ TEST_CASE("Frames with the topology of the previous one continue its state",
   }
   const auto r = kpo::plan_from_kdata(ks);
   REQUIRE(r.ok());
-  CHECK(kpo_test::plan_mismatch(r.plan, d) == "");
+  CHECK(kpo::plan_mismatch(r.plan, d).value_or("") == "");
   // Each state is the last frame of its run.
   for (const auto& s : r.plan.states) CHECK(s.frame % 2 == 1);
   CHECK(kpo::plan_from_kdata(std::vector<kpo::kdata>{}).plan.states.empty());

@@ -74,8 +74,8 @@ struct demonstration_options {
   double reserve = 0.12;
   /// Random demonstrations: relative weights of Cross, R1 and R2 steps, and the chance of an
   /// idle frame (same topology, the terminal part moved) after a step.
-  double cross_weight = 0.6;
-  double r1_weight = 0.2;
+  double cross_weight = 0.7;
+  double r1_weight = 0.1;
   double r2_weight = 0.2;
   double idle_probability = 0.15;
 };
@@ -425,15 +425,20 @@ class demonstration_builder {
       bool ok = false;
       // The reserve shrinks as the steps run out: the last step may use all the rope.
       const double reserve = options.reserve * (steps - done - 1) / std::max(1, steps - 1);
-      for (int attempt = 0; attempt < 12 && !ok; ++attempt) {
+      // A kind drawn by weight, tried a few times before another is drawn: the mix of
+      // kinds follows the weights even though some kinds fit less often than others. Curls
+      // and tongues slide the rope towards a terminal: they get half the reserve.
+      for (int round = 0; round < 6 && !ok; ++round) {
         const double w = detail::demo::uniform(b->rng(), 0, total);
-        const rope_terminal t = b->pick_terminal();
-        if (w < options.cross_weight)
-          ok = b->random_cross(t, reserve);
-        else if (w < options.cross_weight + options.r1_weight)
-          ok = b->random_curl(t, reserve);
-        else
-          ok = b->random_tongue(t, reserve);
+        for (int attempt = 0; attempt < 4 && !ok; ++attempt) {
+          const rope_terminal t = b->pick_terminal();
+          if (w < options.cross_weight)
+            ok = b->random_cross(t, reserve);
+          else if (w < options.cross_weight + options.r1_weight)
+            ok = b->random_curl(t, reserve / 2);  // curls and tongues slide the rope: they
+          else                                    // need rope more than they take
+            ok = b->random_tongue(t, reserve / 2);
+        }
       }
       if (!ok) break;
       ++done;

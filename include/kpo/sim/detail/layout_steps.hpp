@@ -637,7 +637,7 @@ struct strand_hit {
     hit_dir = e.normalized();
   }
   if (!(best >= min_d && best <= max_d)) return std::nullopt;
-  if (std::abs(cross_z(nrm, hit_dir)) < std::cos(30.0 * std::numbers::pi / 180.0))
+  if (std::abs(cross_z(nrm, hit_dir)) < std::cos(40.0 * std::numbers::pi / 180.0))
     return std::nullopt;
   return strand_hit{best, hit_arc};
 }
@@ -649,7 +649,7 @@ struct strand_hit {
                                                           int side, bool tongue_over,
                                                           const layout_limits& lim,
                                                           std::mt19937& rng, int tries) {
-  const auto hit = nearest_strand(l0, at, side, 1.6 * lim.clearance, 4.5 * lim.clearance, lim);
+  const auto hit = nearest_strand(l0, at, side, 1.6 * lim.clearance, 6.0 * lim.clearance, lim);
   if (!hit) return std::nullopt;
   const polyline2& path = l0.path;
   for (int attempt = 0; attempt < tries; ++attempt) {
@@ -711,7 +711,7 @@ struct strand_hit {
   std::vector<std::pair<double, int>> spots;
   for (double a : free_arcs(l0, 2.5 * lim.separation, 4 * lim.spacing))
     for (int side : {1, -1})
-      if (nearest_strand(l0, a, side, 1.6 * lim.clearance, 4.5 * lim.clearance, lim))
+      if (nearest_strand(l0, a, side, 1.6 * lim.clearance, 6.0 * lim.clearance, lim))
         spots.emplace_back(a, side);
   if (spots.empty()) return std::nullopt;
   for (int attempt = 0; attempt < tries; ++attempt) {
@@ -767,7 +767,8 @@ struct strand_hit {
 }
 
 /// A random smooth rope with no crossings: two to four arcs whose turns add up to 60°–250°
-/// (a J, U, C or S shape) from a random heading, centred on the table with a random offset,
+/// (a J, U, C or S shape), or one time in four a hairpin (two legs side by side), from a
+/// random heading, centred on the table with a random offset,
 /// kept if it fits in 85% of the table and passes `check_layout`.
 [[nodiscard]] inline std::optional<rope_layout> random_rope(double length, const layout_limits& lim,
                                                             std::mt19937& rng, int tries) {
@@ -776,17 +777,28 @@ struct strand_hit {
   const double pi = std::numbers::pi;
   for (int attempt = 0; attempt < tries; ++attempt) {
     const double heading = uniform(rng, -pi, pi);
-    const int k = std::uniform_int_distribution<int>(2, 4)(rng);
-    std::vector<double> w(static_cast<std::size_t>(k));
-    double sw = 0;
-    for (double& x : w) sw += (x = uniform(rng, 0.5, 1.5));
-    const double total = uniform(rng, 60.0, 250.0) * pi / 180.0;
-    const bool s_shape = std::uniform_int_distribution<int>(0, 3)(rng) == 0;
     std::vector<std::pair<double, double>> pieces;
-    for (int i = 0; i < k; ++i) {
-      const double l = length * w[static_cast<std::size_t>(i)] / sw;
-      const double turn = total * uniform(rng, 0.3, 1.7) / k * (s_shape && i % 2 ? -1 : 1);
-      pieces.emplace_back(l, turn / l);
+    if (std::uniform_int_distribution<int>(0, 3)(rng) == 0) {
+      // A hairpin: two legs side by side (a neighbouring strand for R2 tongues).
+      const double rho = uniform(rng, 2.0, 3.0) * lim.clearance;
+      const double turn = (std::uniform_int_distribution<int>(0, 1)(rng) ? 1.0 : -1.0) * pi;
+      const double legs = length - pi * rho;
+      const double l1 = legs * uniform(rng, 0.35, 0.65);
+      pieces = {{l1, uniform(rng, -0.5, 0.5) / length},
+                {pi * rho, turn / (pi * rho)},
+                {legs - l1, uniform(rng, -0.5, 0.5) / length}};
+    } else {
+      const int k = std::uniform_int_distribution<int>(2, 4)(rng);
+      std::vector<double> w(static_cast<std::size_t>(k));
+      double sw = 0;
+      for (double& x : w) sw += (x = uniform(rng, 0.5, 1.5));
+      const double total = uniform(rng, 60.0, 250.0) * pi / 180.0;
+      const bool s_shape = std::uniform_int_distribution<int>(0, 3)(rng) == 0;
+      for (int i = 0; i < k; ++i) {
+        const double l = length * w[static_cast<std::size_t>(i)] / sw;
+        const double turn = total * uniform(rng, 0.3, 1.7) / k * (s_shape && i % 2 ? -1 : 1);
+        pieces.emplace_back(l, turn / l);
+      }
     }
     std::vector<Eigen::Vector2d> pts =
         turtle(Eigen::Vector2d::Zero(), heading, pieces, lim.spacing);
