@@ -80,7 +80,6 @@ struct transition {
 // A transition of the given kind whose `after` has about n passages.
 transition make(kind k, int n) {
   std::mt19937 g(static_cast<unsigned>(n) * 7u + static_cast<unsigned>(k));
-  const auto seg = [&](int size) { return std::uniform_int_distribution<int>(1, size + 1)(g); };
   if (k == kind::curls || k == kind::folds) {
     const std::string step = k == kind::curls ? "R1 s=1 first=upper sign=+"
                                               : "R2 s=1 u=1 top=s pairing=antiparallel sign=+";
@@ -103,15 +102,15 @@ transition make(kind k, int n) {
   }
   const int nb = k == kind::r2 ? n - 4 : n - 2;
   const kpo::pdata before = random_pdata(nb, g);
+  // The move a third of the way along (R2: from a third to two thirds): the sweeps stop near
+  // the move, so a fixed relative position makes the times of different n comparable.
+  const int third = nb / 3 + 1;
   kpo::move m;
-  if (k == kind::r1) m = kpo::r1_move{seg(nb), kpo::level::upper, 1};
-  if (k == kind::cs) m = kpo::cs_move{seg(nb), kpo::level::lower, -1};
-  if (k == kind::ce) m = kpo::ce_move{seg(nb), kpo::level::upper, 1};
-  if (k == kind::r2) {
-    int s = seg(nb), u = seg(nb);
-    if (s > u) std::swap(s, u);
-    m = kpo::r2_move{s, u, kpo::r2_top::u, kpo::r2_pairing::antiparallel, 1};
-  }
+  if (k == kind::r1) m = kpo::r1_move{third, kpo::level::upper, 1};
+  if (k == kind::cs) m = kpo::cs_move{third, kpo::level::lower, -1};
+  if (k == kind::ce) m = kpo::ce_move{third, kpo::level::upper, 1};
+  if (k == kind::r2) m = kpo::r2_move{third, 2 * nb / 3 + 1, kpo::r2_top::u,
+                                      kpo::r2_pairing::antiparallel, 1};
   return {before, kpo::apply(before, m)};
 }
 

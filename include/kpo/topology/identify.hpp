@@ -88,7 +88,11 @@ template <class Engine>
 void identify_oriented(const pdata& before, const pdata& after, bool reversed, Engine&& engine,
                        std::vector<identified_move>& out) {
   const bool inverse = after.size() < before.size();
-  const auto emit = [&](const move& m) { out.push_back({m, inverse, reversed}); };
+  // Generic: each call site builds its move in place (one call per answer; a degenerate state
+  // has one answer per curl).
+  const auto emit = [&](const auto& m) {
+    out.push_back(identified_move{move{m}, inverse, reversed});
+  };
   if (inverse)
     engine(after, before, emit);
   else

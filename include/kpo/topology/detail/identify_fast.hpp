@@ -19,26 +19,23 @@ namespace kpo::detail {
 // How it works. A forward R1, R2, Cs or Ce inserts a set N of columns (whole crossings) into
 // `before` (B, n columns) and renumbers the rest order-preservingly, so apply(B, m) = A iff the
 // columns N of A have the move's pattern and deleting N from A gives B. Deleting N splits the
-// columns of B into at most three zones — prefix (before the first insertion point), middle,
-// suffix — each shifted by a zone constant. Let ρ map a surviving column of A to its column of B.
-// Then A \ N = B iff for every column p of B, with x its column in A: attr_A(x) = attr_B(p) and
-// ρ(σ_A(x)) = σ_B(p).
+// columns of B into at most three zones — prefix P (before the first insertion point), middle
+// M, suffix S — and B column p is A column x(p) = p + k, with the zone's shift k = 0, 2, 4. So
+// A \ N = B iff every column has attr_A(x(p)) = attr_B(p) and σ_A(x(p)) = x(σ_B(p)).
 //
-// The trick is to check that condition for the prefix and the suffix *in terms of σ_A*: for a
-// prefix column p (x = p), ρ(σ_A(p)) = σ_B(p) says "the difference d = σ_A(p) − σ_B(p) is the
-// shift of the zone σ_A(p) lies in", i.e. d = 0 ⇒ σ_A(p) < s, d = 2 ⇒ σ_A(p) in the middle
-// zone of A, d = 4 ⇒ σ_A(p) in the suffix zone. Over all p < s this is a handful of running
-// minima/maxima of σ_A(p) per value of d, compared with the cut positions — O(1) per candidate.
-// The suffix is the mirror image (aggregates over p ≥ u, stored in arrays while sweeping from
-// the end). Crossings with one end in the prefix or suffix are then fully checked (σ_A and σ_B
-// are involutions), which leaves the middle–middle crossings of R2: their columns are exactly
-// the middle columns with σ_A(p+2) = σ_B(p) + 2 (a middle column whose partner is outside has
-// difference 0 or 4), so counting such columns and comparing with (u − s) − #(prefix columns
-// with d = 2) − #(suffix columns with d = 2) checks them all at once. The count is taken by a
-// direct scan while the candidates' middles add up to at most n columns, else from prefix sums.
-// Every candidate (an R1 curl at a, an R2 pattern at s — which fixes u) is therefore decided in
-// O(1), and a whole identification costs two sweeps over the columns, however many equal
-// answers a degenerate state (a run of identical curls) has. R3 changes exactly six columns and
+// Both σ are involutions and x is a bijection onto A \ N, so σ_A(x(p)) = x(q) for q = σ_B(p)
+// implies σ_A(x(q)) = x(p): the σ condition need only be checked at one end of each crossing
+// of B, its left end p < q. A left end in the suffix has q in the suffix too, so there the
+// condition is σ_A(p+4) = q+4 whatever the cut — one "last bad column" for the whole suffix,
+// found by a vectorisable scan from the end. A prefix left end (x(p) = p) needs
+// δ = σ_A(p) − q to be the shift of q's zone: δ = 0 ⇒ q < s, δ = 2 ⇒ s ≤ q < u, δ = 4 ⇒ q ≥ u;
+// over all left ends p < s that is a running maximum and minimum of q per δ, compared with the
+// cut positions in O(1) per candidate. A middle left end (R2 only) needs σ_A(p+2) − q = 2 if
+// q < u, else 4: scanned directly while the candidates' middles add up to at most n columns;
+// beyond that, O(n) tables answer each candidate in O(1) (see `middle_tables`). Every candidate
+// (an R1 curl at c, an R2 pattern at s — which fixes u) is therefore decided in O(1), and a
+// whole identification costs one prefix sweep and one suffix scan, however many equal answers
+// a degenerate state (a run of identical curls) has. R3 changes exactly six columns and
 // renumbers nothing, so it is found by one comparison pass. Cs and Ce have one candidate each
 // (σ_A(1), σ_A(n+2)), checked by one pass that stops at the first mismatch.
 
@@ -75,7 +72,34 @@ inline constexpr int big = INT_MAX / 4;
   return true;
 }
 
-/// R1 candidates (Δn = 2): every a with σ_A(a) = a+1 and A \ {a, a+1} = B, in increasing a.
+/// The largest B column p ≥ 1 of the suffix whose A column p + `shift` breaks A \ N = B at a
+/// left end or in its attribute — attr_A(p+shift) ≠ attr_B(p), or σ_B(p) > p and
+/// σ_A(p+shift) ≠ σ_B(p) + shift — or 0 if none: cuts at or below it fail. Branch-free chunks
+/// from the end (vectorisable), stopping at the first chunk with a bad column.
+[[nodiscard]] inline int last_bad_suffix_column(const pdata& b, const pdata& a, int shift) noexcept {
+  const int n = b.size();
+  const int* sa = a.sigma_row().data() + shift;
+  const std::uint8_t* aa = a.attr_row().data() + shift;
+  const int* sb = b.sigma_row().data();
+  const std::uint8_t* ab = b.attr_row().data();
+  constexpr int chunk = 64;
+  for (int hi = n; hi >= 1; hi -= chunk) {  // B columns (lo, hi]
+    const int lo = std::max(0, hi - chunk);
+    int bad = 0;
+    for (int i = lo; i < hi; ++i) {  // 0-based B index i = column i+1
+      const int q = sb[i];
+      bad |= (aa[i] != ab[i]) | ((q > i + 1) & (sa[i] != q + shift));
+    }
+    if (bad != 0)
+      for (int i = hi - 1; i >= lo; --i) {
+        const int q = sb[i];
+        if ((aa[i] != ab[i]) || (q > i + 1 && sa[i] != q + shift)) return i + 1;
+      }
+  }
+  return 0;
+}
+
+/// R1 candidates (Δn = 2): every c with σ_A(c) = c+1 and A \ {c, c+1} = B, in increasing c.
 template <class Out>
 void find_r1(const pdata& b, const pdata& a, Out&& out) {
   const int n = b.size();
@@ -83,47 +107,26 @@ void find_r1(const pdata& b, const pdata& a, Out&& out) {
   const std::uint8_t* aa = a.attr_row().data();
   const int* sb = b.sigma_row().data();
   const std::uint8_t* ab = b.attr_row().data();
-  // Suffix: B column p ≥ cut is A column p+2; e = σ_A(p+2) − σ_B(p) must be 0 (partner before
-  // the cut: σ_A < cut) or 2 (partner after: σ_A ≥ cut+2). `last_bad` is the largest p whose
-  // column fits neither, so cuts ≤ last_bad fail; sfx[2(n+1−c)], sfx[2(n+1−c)+1] hold max σ_A
-  // over e = 0 and min σ_A over e = 2 of the columns p ≥ c. The updates are branch-free: the
-  // value of e is data-dependent and would mispredict.
-  const auto sfx = std::make_unique_for_overwrite<int[]>(2 * static_cast<std::size_t>(n + 2));
+  // Suffix: B column p ≥ c is A column p+2.
+  const int last_bad = last_bad_suffix_column(b, a, 2);
+  // Prefix: B column p < c is A column p. A left end (q = σ_B(p) > p) needs δ = σ_A(p) − q to
+  // be 0 with q < c (its partner before the cut) or 2 with q ≥ c (after it): max0 and min2 are
+  // the largest q over δ = 0 and the smallest over δ = 2. Branch-free updates: δ is
+  // data-dependent and would mispredict.
   int max0 = 0;
   int min2 = big;
-  int last_bad = 0;
-  sfx[0] = max0;
-  sfx[1] = min2;
-  for (int p = n; p >= 1; --p) {
-    const auto ib = static_cast<std::size_t>(p - 1);
-    const int v = sa[ib + 2];
-    const int e = v - sb[ib];
-    if ((aa[ib + 2] != ab[ib]) | ((e & ~2) != 0)) {  // e not in {0, 2}
-      last_bad = p;
-      break;
-    }
-    max0 = std::max(max0, e == 0 ? v : 0);
-    min2 = std::min(min2, e == 0 ? big : v);
-    const auto k = 2 * static_cast<std::size_t>(n + 1 - p);
-    sfx[k] = max0;
-    sfx[k + 1] = min2;
-  }
-  // Prefix: B column p < cut is A column p; the same rule with d = σ_A(p) − σ_B(p).
-  max0 = 0;
-  min2 = big;
   for (int c = 1; c <= n + 1; ++c) {
     const auto ic = static_cast<std::size_t>(c - 1);
-    if (sa[ic] == c + 1 && c > last_bad && max0 < c && min2 >= c + 2) {
-      const auto k = 2 * static_cast<std::size_t>(n + 1 - c);
-      if (sfx[k] < c && sfx[k + 1] >= c + 2) out(r1_move{c, attr_level(aa[ic]), attr_sign(aa[ic])});
-    }
+    if (sa[ic] == c + 1 && c > last_bad && max0 < c && min2 >= c)
+      out(r1_move{c, attr_level(aa[ic]), attr_sign(aa[ic])});
     if (c > n) break;
-    const int v = sa[ic];
-    const int d = v - sb[ic];
-    if ((aa[ic] != ab[ic]) | ((d & ~2) != 0)) break;  // no larger cut can work
-    max0 = std::max(max0, d == 0 ? v : 0);
-    min2 = std::min(min2, d == 0 ? big : v);
-    if (min2 < c + 3) break;  // min2 ≥ cut+2 fails for every cut > c
+    const int q = sb[ic];
+    const int d = sa[ic] - q;
+    const bool left = q > c;
+    if ((aa[ic] != ab[ic]) | (left & ((d & ~2) != 0))) break;  // no larger cut can work
+    max0 = std::max(max0, left & (d == 0) ? q : 0);
+    min2 = std::min(min2, left & (d == 2) ? q : big);
+    if (min2 < c + 1) break;  // min2 ≥ cut fails for every cut > c
   }
 }
 
@@ -141,6 +144,66 @@ void find_cross(const pdata& b, const pdata& a, Out&& out) {
   }
 }
 
+/// The middle-zone test of R2 candidates in O(1) each, from O(n) tables over B (built only
+/// when the candidates' middles are long). A middle left end p (s ≤ p < q = σ_B(p)) is right iff
+/// f(p) = σ_A(p+2) − q is 2 with q < u, or 4 with q ≥ u. So [s, u) is right iff it holds no
+/// column with a wrong attribute or a left end with f ∉ {2, 4} (prefix counts), no left end
+/// with f = 2 whose crossing spans the cut u (`span2[u]`: the largest such p with p < u ≤ q),
+/// and no left end with f = 4 whose crossing ends before u (`done4[u]`: the largest such p with
+/// q < u) — the last two below s.
+struct middle_tables {
+  std::unique_ptr<int[]> bad_before, span2, done4;
+  middle_tables(const pdata& b, const pdata& a) {
+    const int n = b.size();
+    const int* sa = a.sigma_row().data();
+    const std::uint8_t* aa = a.attr_row().data();
+    const int* sb = b.sigma_row().data();
+    const std::uint8_t* ab = b.attr_row().data();
+    const auto size = static_cast<std::size_t>(n + 2);
+    bad_before = std::make_unique_for_overwrite<int[]>(size);
+    span2 = std::make_unique_for_overwrite<int[]>(size);
+    done4 = std::make_unique_for_overwrite<int[]>(size);
+    // bad_before[x]: the bad columns < x.
+    bad_before[1] = 0;
+    for (std::size_t x = 0; x < size; ++x) done4[x] = 0;
+    for (int p = 1; p <= n; ++p) {
+      const auto ip = static_cast<std::size_t>(p - 1);
+      const int q = sb[ip];
+      const int f = sa[ip + 2] - q;
+      const bool left = q > p;
+      bad_before[ip + 2] =
+          bad_before[ip + 1] + ((aa[ip + 2] != ab[ip]) | (left & (f != 2) & (f != 4)) ? 1 : 0);
+      if (left && f == 4) done4[static_cast<std::size_t>(q)] = p;  // increasing p: the largest
+    }
+    // done4[q] holds the f = 4 left end ending at q (σ_B is injective); make done4[u] the
+    // largest over q < u.
+    for (std::size_t x = 0, run = 0, prev = 0; x < size; ++x) {
+      const auto here = static_cast<std::size_t>(done4[x]);
+      run = std::max(run, prev);
+      done4[x] = static_cast<int>(run);
+      prev = here;
+    }
+    // span2[u]: the latest-starting f = 2 crossing still open at the cut u. Crossings start in
+    // increasing p, so the latest open one is the top of a stack of started ones once the
+    // closed ones (q < u) are popped — each pushed and popped once.
+    std::vector<int> stack;
+    for (int u = 1; u <= n + 1; ++u) {
+      if (u >= 2) {
+        const int p = u - 1;  // crossing starting at p opens for cuts p < u ≤ q
+        const auto ip = static_cast<std::size_t>(p - 1);
+        const int q = sb[ip];
+        if (q > p && sa[ip + 2] - q == 2) stack.push_back(p);
+      }
+      while (!stack.empty() && sb[static_cast<std::size_t>(stack.back() - 1)] < u) stack.pop_back();
+      span2[static_cast<std::size_t>(u)] = stack.empty() ? 0 : stack.back();
+    }
+  }
+  [[nodiscard]] bool middle_ok(int s, int u) const {
+    const auto is = static_cast<std::size_t>(s), iu = static_cast<std::size_t>(u);
+    return bad_before[iu] == bad_before[is] && span2[iu] < s && done4[iu] < s;
+  }
+};
+
 /// R2 candidates (Δn = 4), in increasing s (each s fixes u).
 template <class Out>
 void find_r2(const pdata& b, const pdata& a, Out&& out) {
@@ -149,103 +212,76 @@ void find_r2(const pdata& b, const pdata& a, Out&& out) {
   const std::uint8_t* aa = a.attr_row().data();
   const int* sb = b.sigma_row().data();
   const std::uint8_t* ab = b.attr_row().data();
-  // Zones of A for cuts (s, u): prefix x < s (shift 0), middle s+2 ≤ x ≤ u+1 (shift 2), suffix
-  // x ≥ u+4 (shift 4). A prefix/suffix column whose σ differs from B's by d ∈ {0, 2, 4} needs
-  // σ_A in the zone of shift d.
-  // Branch-free running aggregates per shift d: max σ_A over d = 0, min/max over d = 2 (and
-  // their count), min over d = 4. Precondition of add: d ∈ {0, 2, 4}.
-  struct agg {
-    int max0, min2, max2, min4, cnt2;
-    void add(int v, int d) {
-      max0 = std::max(max0, d == 0 ? v : 0);
-      min2 = std::min(min2, d == 2 ? v : big);
-      max2 = std::max(max2, d == 2 ? v : 0);
-      min4 = std::min(min4, d == 4 ? v : big);
-      cnt2 += d == 2 ? 1 : 0;
-    }
-  };
-  constexpr agg empty{0, big, 0, big, 0};
-  const auto fits_a_shift = [](int d) { return d == 0 || d == 2 || d == 4; };
-  // Suffix sweep: sfx[n+1−u] aggregates the B columns p ≥ u (A column p+4), for every u above
-  // the last column that fits no shift (uninitialised storage: only that part is written).
-  const auto sfx = std::make_unique_for_overwrite<agg[]>(static_cast<std::size_t>(n + 2));
-  agg acc = empty;  // kept in registers; only copies go to memory
-  sfx[0] = acc;
-  int last_bad = 0;
-  for (int p = n; p >= 1; --p) {
-    const auto ib = static_cast<std::size_t>(p - 1);
-    const int v = sa[ib + 4];
-    const int e = v - sb[ib];
-    if ((aa[ib + 4] != ab[ib]) | !fits_a_shift(e)) {
-      last_bad = p;
-      break;
-    }
-    acc.add(v, e);
-    sfx[static_cast<std::size_t>(n + 1 - p)] = acc;
-  }
-  const auto suffix = [&](int u) -> const agg& { return sfx[static_cast<std::size_t>(n + 1 - u)]; };
-  // Middle zone of a candidate: B columns [s, u) ↔ A columns [s+2, u+1], every attribute equal
-  // and exactly `expect` columns with σ_A(p+2) = σ_B(p) + 2 (the middle–middle crossings). Scanned
-  // directly while the scans add up to at most n columns; after that, prefix counts are built
-  // once and every later candidate is an O(1) lookup — O(n) in all, answers in increasing s.
-  const auto fits = [&](std::size_t ib) { return sa[ib + 2] == sb[ib] + 2 ? 1 : 0; };
+  // Zones for cuts (s, u): B columns p < s are A columns p, s ≤ p < u are p+2, p ≥ u are p+4.
+  const int last_bad = last_bad_suffix_column(b, a, 4);  // u must lie above it
+  // Middle [s, u): scanned directly while the scans add up to at most n columns; after that
+  // the tables are built once and every later candidate is an O(1) lookup.
   long budget = n;
-  std::unique_ptr<int[]> fit_before, bad_before;  // counts over B columns < index
-  const auto middle_ok = [&](int s, int u, int expect) {
-    if (!fit_before && u - s <= budget) {
+  std::unique_ptr<middle_tables> tables;
+  const auto middle_ok = [&](int s, int u) {
+    if (!tables && u - s <= budget) {
       budget -= u - s;
-      int fit = 0;
       for (int p = s; p < u; ++p) {
-        const auto ib = static_cast<std::size_t>(p - 1);
-        if (aa[ib + 2] != ab[ib]) return false;
-        fit += fits(ib);
+        const auto ip = static_cast<std::size_t>(p - 1);
+        const int q = sb[ip];
+        if (aa[ip + 2] != ab[ip]) return false;
+        if (q > p && sa[ip + 2] - q != (q < u ? 2 : 4)) return false;
       }
-      return fit == expect;
+      return true;
     }
-    if (!fit_before) {
-      fit_before = std::make_unique_for_overwrite<int[]>(static_cast<std::size_t>(n + 2));
-      bad_before = std::make_unique_for_overwrite<int[]>(static_cast<std::size_t>(n + 2));
-      fit_before[1] = bad_before[1] = 0;
-      for (int p = 1; p <= n; ++p) {
-        const auto ib = static_cast<std::size_t>(p - 1);
-        fit_before[ib + 2] = fit_before[ib + 1] + fits(ib);
-        bad_before[ib + 2] = bad_before[ib + 1] + (aa[ib + 2] != ab[ib] ? 1 : 0);
-      }
-    }
-    const auto is = static_cast<std::size_t>(s), iu = static_cast<std::size_t>(u);
-    return bad_before[iu] == bad_before[is] && fit_before[iu] - fit_before[is] == expect;
+    if (!tables) tables = std::make_unique<middle_tables>(b, a);
+    return tables->middle_ok(s, u);
   };
-  // Prefix sweep: each s with an R2 pattern fixes u; the O(1) prefix and suffix tests, then the
-  // middle.
-  agg pre = empty;
+  // Prefix sweep over the left ends p < s: the largest q over δ = 0 (must be < s), the
+  // smallest and largest over δ = 2 (s ≤ q < u) and the smallest over δ = 4 (q ≥ u), with
+  // branch-free updates.
+  // The sweep only collects the candidates that pass the O(1) tests, a batch at a time; the
+  // middle tests and the output run between batches, so that no call sits in the sweep's loop
+  // (it keeps its aggregates in registers).
+  std::array<int, 128> batch;
+  std::size_t batched = 0;
+  const auto flush = [&] {
+    for (std::size_t k = 0; k < batched; ++k) {
+      const int s = batch[k];
+      const auto is = static_cast<std::size_t>(s - 1);
+      const bool parallel = sa[is + 1] == sa[is] + 1;
+      const int u = parallel ? sa[is] - 2 : sa[is] - 3;
+      if (middle_ok(s, u))
+        out(r2_move{s, u, attr_level(aa[is]) == level::upper ? r2_top::s : r2_top::u,
+                    parallel ? r2_pairing::parallel : r2_pairing::antiparallel,
+                    attr_sign(aa[is])});
+    }
+    batched = 0;
+  };
+  int max0 = 0, min2 = big, max2 = 0, min4 = big;
   for (int s = 1; s <= n + 1; ++s) {
     const auto is = static_cast<std::size_t>(s - 1);
     const int v = sa[is];
     const int w = sa[is + 1];
-    int u = 0;
-    r2_pairing pairing = r2_pairing::parallel;
-    if (w == v + 1) {
-      u = v - 2;  // σ(s) = u+2, σ(s+1) = u+3
-    } else if (w == v - 1) {
-      u = v - 3;  // σ(s) = u+3, σ(s+1) = u+2
-      pairing = r2_pairing::antiparallel;
-    }
-    if (u >= s && u <= n + 1 && u > last_bad && attr_level(aa[is]) == attr_level(aa[is + 1]) &&
-        attr_sign(aa[is]) != attr_sign(aa[is + 1]) && pre.max0 < s && pre.min2 >= s + 2 &&
-        pre.max2 <= u + 1 && pre.min4 >= u + 4) {
-      const agg& q = suffix(u);
-      // (u − s) middle columns, minus those whose partner is in the prefix or the suffix
-      if (q.max0 < s && q.min2 >= s + 2 && q.max2 <= u + 1 && q.min4 >= u + 4 &&
-          middle_ok(s, u, (u - s) - pre.cnt2 - q.cnt2))
-        out(r2_move{s, u, attr_level(aa[is]) == level::upper ? r2_top::s : r2_top::u, pairing,
-                    attr_sign(aa[is])});
+    // w = v ± 1 (w ≠ v: σ is injective) and u ≥ s possible, in one branch
+    if ((static_cast<unsigned>(w - v + 1) <= 2u) & (v >= s + 2)) {
+      const int u = w == v + 1 ? v - 2 : v - 3;  // σ(s), σ(s+1) = u+2, u+3 or u+3, u+2
+      if (u >= s && u <= n + 1 && u > last_bad && attr_level(aa[is]) == attr_level(aa[is + 1]) &&
+          attr_sign(aa[is]) != attr_sign(aa[is + 1]) && max0 < s && min2 >= s && max2 < u &&
+          min4 >= u) {
+        batch[batched++] = s;
+        if (batched == batch.size()) [[unlikely]]
+          flush();
+      }
     }
     if (s > n) break;
-    const int d = v - sb[is];
-    if ((aa[is] != ab[is]) | !fits_a_shift(d)) break;  // no larger s can work
-    pre.add(v, d);
-    if (pre.min2 < s + 3) break;  // min2 ≥ s+2 fails for every larger s
+    const int q = sb[is];
+    const bool left = q > s;
+    if ((aa[is] != ab[is]) | (left & ((static_cast<unsigned>(v - q) > 4u) | ((v - q) & 1))))
+      break;  // no larger s can work: δ is no zone's shift
+    const int d = left ? v - q : 1;  // δ, or 1 (no shift) for a right end, which takes no part
+    max0 = std::max(max0, d == 0 ? q : 0);
+    min2 = std::min(min2, d == 2 ? q : big);
+    max2 = std::max(max2, d == 2 ? q : 0);
+    min4 = std::min(min4, d == 4 ? q : big);
+    if (min2 <= s) break;  // min2 ≥ s fails for every larger s
   }
+  flush();
 }
 
 /// R3 (Δn = 0): exactly the six bounding passages differ; at most one answer.
