@@ -72,6 +72,21 @@ inline constexpr int big = INT_MAX / 4;
   return true;
 }
 
+/// The first index i < n with x[i] ≠ y[i], or n: branch-free chunks (vectorisable).
+[[nodiscard]] inline int first_attr_mismatch(const std::uint8_t* x, const std::uint8_t* y,
+                                             int n) noexcept {
+  constexpr int chunk = 64;
+  for (int lo = 0; lo < n; lo += chunk) {
+    const int hi = std::min(n, lo + chunk);
+    unsigned bad = 0;
+    for (int i = lo; i < hi; ++i) bad |= static_cast<unsigned>(x[i] ^ y[i]);
+    if (bad != 0)
+      for (int i = lo; i < hi; ++i)
+        if (x[i] != y[i]) return i;
+  }
+  return n;
+}
+
 /// The largest B column p ≥ 1 of the suffix whose A column p + `shift` breaks A \ N = B at a
 /// left end or in its attribute — attr_A(p+shift) ≠ attr_B(p), or σ_B(p) > p and
 /// σ_A(p+shift) ≠ σ_B(p) + shift — or 0 if none: cuts at or below it fail. Branch-free chunks
@@ -85,10 +100,12 @@ inline constexpr int big = INT_MAX / 4;
   constexpr int chunk = 64;
   for (int hi = n; hi >= 1; hi -= chunk) {  // B columns (lo, hi]
     const int lo = std::max(0, hi - chunk);
+    // Separate passes over the attribute bytes and the σ ints vectorise better than one.
     int bad = 0;
+    for (int i = lo; i < hi; ++i) bad |= aa[i] ^ ab[i];
     for (int i = lo; i < hi; ++i) {  // 0-based B index i = column i+1
       const int q = sb[i];
-      bad |= (aa[i] != ab[i]) | ((q > i + 1) & (sa[i] != q + shift));
+      bad |= (q > i + 1) & (sa[i] != q + shift);
     }
     if (bad != 0)
       for (int i = hi - 1; i >= lo; --i) {
@@ -113,20 +130,22 @@ void find_r1(const pdata& b, const pdata& a, Out&& out) {
   // be 0 with q < c (its partner before the cut) or 2 with q ≥ c (after it): max0 and min2 are
   // the largest q over δ = 0 and the smallest over δ = 2. Branch-free updates: δ is
   // data-dependent and would mispredict.
+  const int attr_limit = first_attr_mismatch(ab, aa, n) + 1;  // no cut above it works
   int max0 = 0;
   int min2 = big;
   for (int c = 1; c <= n + 1; ++c) {
     const auto ic = static_cast<std::size_t>(c - 1);
     if (sa[ic] == c + 1 && c > last_bad && max0 < c && min2 >= c)
       out(r1_move{c, attr_level(aa[ic]), attr_sign(aa[ic])});
-    if (c > n) break;
+    if (c >= attr_limit) break;  // c > n, or column c's attribute differs
     const int q = sb[ic];
-    const int d = sa[ic] - q;
     const bool left = q > c;
-    if ((aa[ic] != ab[ic]) | (left & ((d & ~2) != 0))) break;  // no larger cut can work
-    max0 = std::max(max0, left & (d == 0) ? q : 0);
-    min2 = std::min(min2, left & (d == 2) ? q : big);
-    if (min2 < c + 1) break;  // min2 ≥ cut fails for every cut > c
+    const unsigned dd = left ? static_cast<unsigned>(sa[ic] - q) : 0u;
+    if ((dd & ~2u) != 0) break;  // δ of a left end is no zone's shift: no larger cut can work
+    const int d = left ? static_cast<int>(dd) : 1;  // δ, or 1 (no shift) for a right end
+    max0 = std::max(max0, d == 0 ? q : 0);
+    min2 = std::min(min2, d == 2 ? q : big);
+    if (min2 <= c) break;  // min2 ≥ cut fails for every cut > c
   }
 }
 
@@ -253,6 +272,9 @@ void find_r2(const pdata& b, const pdata& a, Out&& out) {
     }
     batched = 0;
   };
+  // The first column whose attribute differs ends the sweep (no cut above it works): found by a
+  // vectorised comparison of the attribute rows, so the sweep's loop need not look at them.
+  const int attr_limit = first_attr_mismatch(ab, aa, n) + 1;  // a column, or n+1
   int max0 = 0, min2 = big, max2 = 0, min4 = big;
   for (int s = 1; s <= n + 1; ++s) {
     const auto is = static_cast<std::size_t>(s - 1);
@@ -269,12 +291,13 @@ void find_r2(const pdata& b, const pdata& a, Out&& out) {
           flush();
       }
     }
-    if (s > n) break;
+    if (s >= attr_limit) break;  // s > n, or column s's attribute differs
     const int q = sb[is];
     const bool left = q > s;
-    if ((aa[is] != ab[is]) | (left & ((static_cast<unsigned>(v - q) > 4u) | ((v - q) & 1))))
-      break;  // no larger s can work: δ is no zone's shift
-    const int d = left ? v - q : 1;  // δ, or 1 (no shift) for a right end, which takes no part
+    // δ of a left end must be 0, 2 or 4: as unsigned, odd values get bit 31 and fail "≤ 4" too.
+    const unsigned dd = left ? static_cast<unsigned>(v - q) : 0u;
+    if ((dd | (dd << 31)) > 4u) break;  // no larger s can work: δ is no zone's shift
+    const int d = left ? static_cast<int>(dd) : 1;  // δ, or 1 (no shift) for a right end
     max0 = std::max(max0, d == 0 ? q : 0);
     min2 = std::min(min2, d == 2 ? q : big);
     max2 = std::max(max2, d == 2 ? q : 0);
