@@ -50,7 +50,10 @@ target_compile_options(kpo_dev_flags INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion
   # GCC 12-13 report -Wrestrict inside libstdc++'s std::string at -O3 (GCC bug 105329, a false
   # positive in operator+ of short strings); the release preset builds with -O3 and -Werror.
-  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,14>>:-Wno-restrict>)
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,14>>:-Wno-restrict>
+  # GCC's -Wmaybe-uninitialized at -O3 flags std::optional<Eigen::Matrix> members read only when
+  # engaged (a known false positive of its inliner); the dev and ASan builds keep the warning.
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<CONFIG:Release>>:-Wno-maybe-uninitialized>)
 target_compile_definitions(kpo_dev_flags INTERFACE $<$<NOT:$<CONFIG:Release>>:KPO_ENABLE_ASSERTS>)
 if(KPO_SANITIZE)
   target_compile_options(kpo_dev_flags INTERFACE -fsanitize=address,undefined
