@@ -62,7 +62,11 @@ foreach(h IN LISTS _headers)
   set(_tu ${CMAKE_CURRENT_BINARY_DIR}/hygiene/${_id}.cpp)
   file(CONFIGURE OUTPUT ${_tu} CONTENT "#include <${h}>\n#include <${h}>\n")
   list(APPEND _hygiene_srcs ${_tu})
+  string(APPEND _all_headers "#include <${h}>\n")
 endforeach()
+# ... and all of them together (two headers once defined the same detail:: helper).
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/hygiene/all_headers.cpp CONTENT "${_all_headers}")
+list(APPEND _hygiene_srcs ${CMAKE_CURRENT_BINARY_DIR}/hygiene/all_headers.cpp)
 add_library(kpo_header_hygiene OBJECT ${_hygiene_srcs})
 target_link_libraries(kpo_header_hygiene PRIVATE kpo::kpo kpo_dev_flags)
 # kpo/testing/catch2.hpp includes <catch2/catch.hpp>; Catch2 is required here anyway.

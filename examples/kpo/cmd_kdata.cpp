@@ -38,14 +38,6 @@ std::string required(std::vector<std::string>& args, const std::string& name) {
   return *v;
 }
 
-Eigen::Vector2d parse_point(const std::string& s) {
-  const std::size_t comma = s.find(',');
-  if (comma == std::string::npos)
-    throw usage_error("--start: '" + s + "' is not X,Y (two numbers in metres)");
-  return {kpo::tool::parse_double(s.substr(0, comma), "--start X"),
-          kpo::tool::parse_double(s.substr(comma + 1), "--start Y")};
-}
-
 // The pictures of the stages reached, into `dir`.
 void write_debug(const std::string& dir, const kpo::frame& f, const kpo::camera& cam,
                  const kpo::pipeline_stages& st, const std::string& error) {
@@ -149,7 +141,7 @@ int run(kpo::tool::context& ctx) {
     mask = kpo::read_png_u8(*mask_file, kpo::png_channels::gray);
     opt.mask = mask.view();
   }
-  if (start) opt.start = parse_point(*start);
+  if (start) opt.start = kpo::tool::parse_start_point(*start);
 
   kpo::pipeline_stages st;
   try {

@@ -29,14 +29,6 @@ constexpr const char* usage_text =
     "usage: kpo plan --camera F [--start X,Y] FRAME... [--svg FILE] [--json]  "
     "(FRAME = rgb.png:height.png)";
 
-Eigen::Vector2d parse_point(const std::string& s) {
-  const std::size_t comma = s.find(',');
-  if (comma == std::string::npos)
-    throw usage_error("--start: '" + s + "' is not X,Y (two numbers in metres)");
-  return {kpo::tool::parse_double(s.substr(0, comma), "--start X"),
-          kpo::tool::parse_double(s.substr(comma + 1), "--start Y")};
-}
-
 // Reads FRAME = rgb.png:height.png (split at the last ':').
 kpo::frame read_frame_arg(const std::string& arg, std::size_t index) {
   const std::size_t colon = arg.rfind(':');
@@ -104,7 +96,7 @@ int run(kpo::tool::context& ctx) {
   if (ctx.args.empty()) throw usage_error(std::string("no FRAME given; ") + usage_text);
   const kpo::camera cam = kpo::read_camera(*cam_path);
   kpo::planning_options options;
-  if (start) options.vision.start = parse_point(*start);
+  if (start) options.vision.start = kpo::tool::parse_start_point(*start);
   std::vector<kpo::frame> frames;
   for (std::size_t i = 0; i < ctx.args.size(); ++i)
     frames.push_back(read_frame_arg(ctx.args[i], i));

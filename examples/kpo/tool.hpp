@@ -3,6 +3,7 @@
 // cmd_<name>.hpp and is listed once in main.cpp.
 #pragma once
 
+#include <Eigen/Core>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -98,6 +99,15 @@ inline double parse_double(const std::string& s, const std::string& what) {
   }
   if (used != s.size() || s.empty()) throw usage_error(what + ": '" + s + "' is not a number");
   return v;
+}
+
+/// Parses `--start X,Y` (a table point in metres). @throws usage_error.
+inline Eigen::Vector2d parse_start_point(const std::string& s) {
+  const std::size_t comma = s.find(',');
+  if (comma == std::string::npos)
+    throw usage_error("--start: '" + s + "' is not X,Y (two numbers in metres)");
+  return {parse_double(s.substr(0, comma), "--start X"),
+          parse_double(s.substr(comma + 1), "--start Y")};
 }
 
 /// Rejects any leftover option (an argument starting with "--").

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "kpo/geometry/kdata.hpp"
+#include "kpo/io/svg.hpp"
 #include "kpo/planning/plan.hpp"
 #include "kpo/planning/plan_from_frames.hpp"
 
@@ -28,29 +29,6 @@ struct plan_svg_options {
 };
 
 namespace detail {
-
-inline std::string svg_num(double v, int decimals = 1) {
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(decimals);
-  os << (std::abs(v) < 0.5 * std::pow(10.0, -decimals) ? 0.0 : v);
-  return os.str();
-}
-
-inline std::string svg_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else if (c == '&')
-      out += "&amp;";
-    else
-      out += c;
-  }
-  return out;
-}
 
 // The whole rope of a K-data as one polyline (table metres) with the index where each K-data
 // point lies, thinned to points at least `spacing` apart (K-data points always kept).
@@ -88,7 +66,7 @@ inline std::string svg_polyline(const std::vector<Eigen::Vector2d>& pts, std::si
   std::string out = "<polyline fill=\"none\" " + style + " points=\"";
   for (std::size_t i = from; i <= to && i < pts.size(); ++i) {
     const Eigen::Vector2d q = f.map(pts[i]);
-    out += svg_num(q.x()) + "," + svg_num(q.y()) + " ";
+    out += svg_num(q.x(), 1) + "," + svg_num(q.y(), 1) + " ";
   }
   return out + "\"/>\n";
 }
@@ -137,22 +115,22 @@ inline std::pair<std::size_t, std::size_t> svg_around(const std::vector<Eigen::V
   const double width = static_cast<double>(n) * w + static_cast<double>(n - 1) * gap;
   const double height = h + opt.label_height + 28;
   std::ostringstream svg;
-  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << svg_num(width) << "\" height=\""
-      << svg_num(height) << "\" viewBox=\"0 0 " << svg_num(width) << " " << svg_num(height)
+  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << svg_num(width, 1) << "\" height=\""
+      << svg_num(height, 1) << "\" viewBox=\"0 0 " << svg_num(width, 1) << " " << svg_num(height, 1)
       << "\" font-family=\"sans-serif\" font-size=\"11\">\n";
   svg << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  const std::string rope_style = "stroke=\"#303848\" stroke-width=\"" + svg_num(opt.rope_width) +
+  const std::string rope_style = "stroke=\"#303848\" stroke-width=\"" + svg_num(opt.rope_width, 1) +
                                  "\" stroke-linecap=\"round\" stroke-linejoin=\"round\"";
   const std::string halo_style = "stroke=\"white\" stroke-width=\"" +
-                                 svg_num(opt.rope_width * 2.8) + "\" stroke-linecap=\"butt\"";
+                                 svg_num(opt.rope_width * 2.8, 1) + "\" stroke-linecap=\"butt\"";
   for (std::size_t i = 0; i < ks.size(); ++i) {
     const kdata& k = *ks[i];
     detail::svg_frame f{lo, hi, scale, static_cast<double>(i) * (w + gap), 22};
     const bool failed = result.unexplained && i + 1 == ks.size();
-    svg << "<g>\n<rect x=\"" << svg_num(f.x0) << "\" y=\"" << svg_num(f.y0) << "\" width=\""
-        << svg_num(w) << "\" height=\"" << svg_num(h)
+    svg << "<g>\n<rect x=\"" << svg_num(f.x0, 1) << "\" y=\"" << svg_num(f.y0, 1) << "\" width=\""
+        << svg_num(w, 1) << "\" height=\"" << svg_num(h, 1)
         << "\" fill=\"#f7f7f2\" stroke=\"#c8c8c0\"/>\n";
-    svg << "<text x=\"" << svg_num(f.x0 + 4) << "\" y=\"15\" font-weight=\"bold\">"
+    svg << "<text x=\"" << svg_num(f.x0 + 4, 1) << "\" y=\"15\" font-weight=\"bold\">"
         << (failed ? "? unexplained" : "state " + std::to_string(i + 1)) << "</text>\n";
     if (k.points.size() < 2) {
       svg << "</g>\n";
@@ -166,7 +144,7 @@ inline std::pair<std::size_t, std::size_t> svg_around(const std::vector<Eigen::V
       if (s >= 1 && static_cast<std::size_t>(s) < r.point_at.size())
         svg << detail::svg_polyline(r.pts, r.point_at[static_cast<std::size_t>(s - 1)],
                                     r.point_at[static_cast<std::size_t>(s)], f,
-                                    "stroke=\"#f08a24\" stroke-width=\"" + svg_num(opt.rope_width) +
+                                    "stroke=\"#f08a24\" stroke-width=\"" + svg_num(opt.rope_width, 1) +
                                         "\" stroke-linecap=\"round\" stroke-opacity=\"0.9\"");
     }
     // Over/under: the upper strand redrawn over a white halo at each crossing.
@@ -183,20 +161,20 @@ inline std::pair<std::size_t, std::size_t> svg_around(const std::vector<Eigen::V
       const bool start = pl.steps[i - 1].cross->terminal == rope_terminal::start;
       const std::size_t tp = start ? 1 : k.points.size() - 2;
       const Eigen::Vector2d c = f.map(k.points[tp].table);
-      svg << "<circle cx=\"" << svg_num(c.x()) << "\" cy=\"" << svg_num(c.y()) << "\" r=\""
-          << svg_num(opt.rope_width * 2.6) << "\" fill=\"none\" stroke=\"#d0302a\" "
+      svg << "<circle cx=\"" << svg_num(c.x(), 1) << "\" cy=\"" << svg_num(c.y(), 1) << "\" r=\""
+          << svg_num(opt.rope_width * 2.6, 1) << "\" fill=\"none\" stroke=\"#d0302a\" "
           << "stroke-width=\"2\"/>\n";
     }
     const Eigen::Vector2d s0 = f.map(k.points.front().table);
     const Eigen::Vector2d e0 = f.map(k.points.back().table);
-    svg << "<circle cx=\"" << svg_num(s0.x()) << "\" cy=\"" << svg_num(s0.y()) << "\" r=\""
-        << svg_num(opt.rope_width) << "\" fill=\"#2a9d4b\"/>\n";
-    svg << "<circle cx=\"" << svg_num(e0.x()) << "\" cy=\"" << svg_num(e0.y()) << "\" r=\""
-        << svg_num(opt.rope_width) << "\" fill=\"#d0302a\"/>\n";
+    svg << "<circle cx=\"" << svg_num(s0.x(), 1) << "\" cy=\"" << svg_num(s0.y(), 1) << "\" r=\""
+        << svg_num(opt.rope_width, 1) << "\" fill=\"#2a9d4b\"/>\n";
+    svg << "<circle cx=\"" << svg_num(e0.x(), 1) << "\" cy=\"" << svg_num(e0.y(), 1) << "\" r=\""
+        << svg_num(opt.rope_width, 1) << "\" fill=\"#d0302a\"/>\n";
     // Text under the panel: the state, then the step that leaves it.
     double ty = f.y0 + h + 16;
     const auto line = [&](const std::string& text, const char* color = "#202020") {
-      svg << "<text x=\"" << svg_num(f.x0 + 4) << "\" y=\"" << svg_num(ty) << "\" fill=\"" << color
+      svg << "<text x=\"" << svg_num(f.x0 + 4, 1) << "\" y=\"" << svg_num(ty, 1) << "\" fill=\"" << color
           << "\">" << detail::svg_escape(text) << "</text>\n";
       ty += 14;
     };
@@ -214,7 +192,7 @@ inline std::pair<std::size_t, std::size_t> svg_around(const std::vector<Eigen::V
         line(to_string(c.terminal) + " " + over_under(c.direction) + " segment " +
                  std::to_string(c.segment) + ", position " + svg_num(c.position, 2),
              "#b0500e");
-        line("argument " + svg_num(c.argument) + "\u00b0, length " + svg_num(c.length, 2),
+        line("argument " + svg_num(c.argument, 1) + "\u00b0, length " + svg_num(c.length, 2),
              "#b0500e");
       }
     } else if (failed) {

@@ -30,9 +30,11 @@ struct kdata_svg_options {
 };
 
 namespace detail {
-inline std::string svg_num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f", v);
+/// `v` with `decimals` digits after the point; values that would print as −0 print as 0.
+inline std::string svg_num(double v, int decimals = 2) {
+  if (std::abs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0.0;
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
   return buf;
 }
 inline std::string svg_escape(const std::string& s) {
