@@ -73,8 +73,7 @@ int main(int argc, char** argv) {
             const auto& got = r.plan.steps[k++];
             if (!st.cross || !got.cross) continue;
             errors[0].push_back(std::abs(got.cross->position - st.cross->position));
-            double da = std::fmod(std::abs(got.cross->argument - st.cross->argument), 360.0);
-            errors[1].push_back(std::min(da, 360.0 - da));
+            errors[1].push_back(kpo::argument_error(got.cross->argument, st.cross->argument));
             errors[2].push_back(std::abs(got.cross->length - st.cross->length));
           }
         }

@@ -435,8 +435,8 @@ class demonstration_builder {
           if (w < options.cross_weight)
             ok = b->random_cross(t, reserve);
           else if (w < options.cross_weight + options.r1_weight)
-            ok = b->random_curl(t, reserve / 2);  // curls and tongues slide the rope: they
-          else                                    // need rope more than they take
+            ok = b->random_curl(t, reserve / 2);
+          else
             ok = b->random_tongue(t, reserve / 2);
         }
       }

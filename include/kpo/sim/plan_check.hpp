@@ -3,6 +3,7 @@
 /// behind the planning tests and the acceptance count (examples/31_planning_acceptance.cpp).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <sstream>
@@ -21,6 +22,12 @@ struct parameter_tolerance {
   double argument = 10.0;  ///< degrees
   double length = 0.03;    ///< fraction of the rope
 };
+
+/// The difference of two Cross move arguments in degrees, in [0, 180] (angles wrap at 360°).
+[[nodiscard]] inline double argument_error(double a, double b) noexcept {
+  const double d = std::fmod(std::abs(a - b), 360.0);
+  return std::min(d, 360.0 - d);
+}
 
 /// Why a plan is not exactly a demonstration's, or nothing if it is: the same topological
 /// states (idle steps of the demonstration skipped), per step the same moves (`identify`'s
@@ -62,8 +69,7 @@ struct parameter_tolerance {
     }
     const cross_parameters& a = *want.cross;
     const cross_parameters& b = *got.cross;
-    double da = std::fmod(std::abs(a.argument - b.argument), 360.0);
-    da = std::min(da, 360.0 - da);
+    const double da = argument_error(a.argument, b.argument);
     if (a.terminal != b.terminal || a.segment != b.segment || a.direction != b.direction ||
         std::abs(a.position - b.position) > tol.position || da > tol.argument ||
         std::abs(a.length - b.length) > tol.length) {
