@@ -2,6 +2,15 @@ cmake_minimum_required(VERSION 3.25)
 project(kpo VERSION 0.1.0 LANGUAGES CXX
         DESCRIPTION "Knot planning from observation: header-only C++20")
 
+# A compiler cache outside the build tree keeps repeated builds (CI, fresh clones) short. Only
+# for kpo's own build, never for a consumer's: set CMAKE_CXX_COMPILER_LAUNCHER to override.
+if(PROJECT_IS_TOP_LEVEL AND NOT DEFINED CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(KPO_CCACHE ccache)
+  if(KPO_CCACHE)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${KPO_CCACHE})
+  endif()
+endif()
+
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 

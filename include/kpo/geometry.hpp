@@ -7,3 +7,4 @@
 #include "kpo/geometry/kdata.hpp"
 #include "kpo/geometry/kdata_ops.hpp"
 #include "kpo/geometry/kdata_to_pdata.hpp"
+#include "kpo/geometry/intersect.hpp"

@@ -3,6 +3,7 @@
 /// PA10-7C model with closed-form S-R-S inverse kinematics, numeric IK, and joint paths.
 #pragma once
 
+#include "kpo/robot/backend.hpp"
 #include "kpo/robot/concepts.hpp"
 #include "kpo/robot/ik_result.hpp"
 #include "kpo/robot/joint_path.hpp"
