@@ -1,14 +1,17 @@
 /// @file
-/// The vision pipeline of SPEC §7 (thesis §5.2.2): one RGB + height frame → K-data, through the
-/// nine stages, each its own function (background.hpp … vertical.hpp); every threshold is a
-/// multiple of the rope width measured in the frame.
+/// The vision pipeline (docs/vision.md, thesis §5.2.2): one RGB + height frame → K-data, through
+/// its stages, each its own function (background.hpp … to_kdata.hpp); every threshold is a
+/// multiple of the rope width measured in the frame. A `pipeline_visitor` sees each stage's
+/// result as it comes into existence; `stages_collector` keeps them all (`pipeline_stages`).
 #pragma once
 
 #include <Eigen/Core>
 #include <cmath>
+#include <concepts>
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "kpo/core/error.hpp"
@@ -26,6 +29,7 @@
 #include "kpo/vision/segments.hpp"
 #include "kpo/vision/skeleton_graph.hpp"
 #include "kpo/vision/spurs.hpp"
+#include "kpo/vision/to_kdata.hpp"
 #include "kpo/vision/vertical.hpp"
 
 namespace kpo {
@@ -37,8 +41,8 @@ struct pipeline_options {
   /// The views must outlive the call.
   std::optional<frame_view> background;
   std::optional<view_u8> mask;
-  /// The start terminal is the rope end nearest this table point (SPEC §7; across a sequence
-  /// pass the previous start). Default: the end nearest the table position of pixel (0, 0),
+  /// The start terminal is the rope end nearest this table point (across a sequence pass the
+  /// previous start). Default: the end nearest the table position of pixel (0, 0),
   /// the image's top-left corner.
   std::optional<Eigen::Vector2d> start;
   background_options segmentation;  ///< stage 1 thresholds (automatic by default)
@@ -51,7 +55,42 @@ struct pipeline_options {
   vertical_options vertical;  ///< stage 9
 };
 
-/// Every intermediate result of the pipeline, for debugging and pictures (`kpo kdata --debug`).
+/// Hooks the pipeline calls with each stage's result as soon as it exists, in this order; every
+/// hook does nothing. Derive from it and declare the hooks you want (the pipeline is a template
+/// on the visitor, so hooks left alone cost nothing): a user logs, times or draws a stage without
+/// touching the pipeline. Arguments live only for the call; copy what you keep. When a stage
+/// throws, the hooks of the stages before it have been called (the pictures of
+/// `kpo kdata --debug` up to a failing stage). `stages_collector` keeps everything.
+struct pipeline_visitor {
+  /// Stage 1: the thresholds chosen (not called when `pipeline_options::mask` is given).
+  void on_thresholds(const background_thresholds&) {}
+  /// Stage 1: the mask (255 = rope) before cleanup.
+  void on_mask(const image_u8&) {}
+  /// Stage 1 cleanup: the cleaned mask, what cleanup found, and the rope width estimated from
+  /// the mask alone (in pixels; it sets the cleanup's thresholds).
+  void on_cleanup(const image_u8&, const mask_report&, double) {}
+  /// Stage 2: the skeleton (255 = skeleton) and the rope width measured along it (pixels; every
+  /// later threshold is a multiple of it).
+  void on_skeleton(const image_u8&, double) {}
+  void on_points(const skeleton_graph&) {}         ///< stage 3
+  void on_segments(const skeleton_graph&) {}       ///< stage 4 (each segment twice)
+  void on_spurs_removed(const skeleton_graph&) {}  ///< stage 5
+  void on_single(const skeleton_graph&) {}         ///< stage 6
+  void on_merged(const skeleton_graph&) {}         ///< stage 7 (after the 5–7 repeats)
+  void on_rope(const traced_rope&) {}              ///< stage 8
+  /// Stage 9: the heights compared, one entry per crossing — also when stage 9 throws (then the
+  /// entries from the failing crossing on are zero).
+  void on_heights(const std::vector<crossing_heights>&) {}
+  void on_upper(const std::vector<bool>&) {}  ///< stage 9: passage p upper ⇔ upper[p-1]
+  void on_kdata(const kdata&) {}              ///< stage 10: the K-data
+};
+
+/// A type whose hooks the pipeline can call: `pipeline_visitor` or a class derived from it.
+template <class V>
+concept PipelineVisitor = std::derived_from<V, pipeline_visitor>;
+
+/// Every intermediate result of the pipeline, for debugging and pictures (`kpo kdata --debug`),
+/// as `stages_collector` keeps them.
 struct pipeline_stages {
   background_thresholds thresholds;  ///< stage 1's thresholds (not set for a given mask)
   image_u8 mask;                     ///< stage 1 after cleanup (255 = rope)
@@ -70,6 +109,32 @@ struct pipeline_stages {
   kdata result;                           ///< the K-data
 };
 
+/// The ready-made visitor that copies every stage's result into a `pipeline_stages`.
+struct stages_collector : pipeline_visitor {
+  pipeline_stages& stages;
+  explicit stages_collector(pipeline_stages& s) : stages(s) {}
+  void on_thresholds(const background_thresholds& t) { stages.thresholds = t; }
+  void on_mask(const image_u8& m) { stages.mask = m; }
+  void on_cleanup(const image_u8& m, const mask_report& r, double width_estimate) {
+    stages.mask = m;
+    stages.cleanup = r;
+    stages.width_estimate = width_estimate;
+  }
+  void on_skeleton(const image_u8& s, double rope_width) {
+    stages.skeleton = s;
+    stages.rope_width = rope_width;
+  }
+  void on_points(const skeleton_graph& g) { stages.points = g; }
+  void on_segments(const skeleton_graph& g) { stages.segments = g; }
+  void on_spurs_removed(const skeleton_graph& g) { stages.spurs_removed = g; }
+  void on_single(const skeleton_graph& g) { stages.single = g; }
+  void on_merged(const skeleton_graph& g) { stages.merged = g; }
+  void on_rope(const traced_rope& r) { stages.rope = r; }
+  void on_heights(const std::vector<crossing_heights>& h) { stages.heights = h; }
+  void on_upper(const std::vector<bool>& u) { stages.upper = u; }
+  void on_kdata(const kdata& k) { stages.result = k; }
+};
+
 /// Scratch buffers of the pipeline; reuse one per thread so repeated frames do not allocate
 /// the large buffers again.
 struct pipeline_workspace {
@@ -80,26 +145,17 @@ struct pipeline_workspace {
 
 namespace detail {
 
-inline std::string px_text(int x, int y) {
-  return "(" + std::to_string(x) + ", " + std::to_string(y) + ")";
-}
-
-// Stages 1 (cleanup) to 8 on a mask; `keep` (if not null) receives each intermediate result
-// as soon as it exists, so a failing stage leaves the earlier ones there.
-inline traced_rope trace_rope_mask(image_u8& mask, const pipeline_options& opt,
-                                   std::optional<Eigen::Vector2d> start_pixel,
-                                   pipeline_workspace& ws, pipeline_stages* keep,
-                                   double& rope_width) {
+// Stages 1 (cleanup) to 8 on a mask, each result shown to `vis` as soon as it exists.
+template <PipelineVisitor V>
+traced_rope trace_rope_mask(image_u8& mask, const pipeline_options& opt,
+                            std::optional<Eigen::Vector2d> start_pixel, pipeline_workspace& ws,
+                            V& vis, double& rope_width) {
   compute_distance_map(mask, ws.distance);
   const double w0 = estimate_rope_width(ws.distance);
-  if (keep) keep->mask = mask;
+  vis.on_mask(mask);
   if (!(w0 > 0)) detail::raise<invalid_image>("no rope: the mask is empty");
   mask_report report = clean_mask(mask.view(), w0, opt.cleanup);
-  if (keep) {
-    keep->mask = mask;
-    keep->cleanup = report;
-    keep->width_estimate = w0;
-  }
+  vis.on_cleanup(mask, report, w0);
   if (report.blobs.empty())
     detail::raise<invalid_image>(
         "no rope: no blob in the mask is as large as a piece of rope (" +
@@ -108,9 +164,9 @@ inline traced_rope trace_rope_mask(image_u8& mask, const pipeline_options& opt,
         " px)");
   if (report.blobs.size() > 1)
     detail::raise<invalid_image>("more than one rope: separate blobs at pixels " +
-                                 px_text(report.blobs[0].x, report.blobs[0].y) + " (" +
+                                 pixel_text(report.blobs[0].x, report.blobs[0].y) + " (" +
                                  std::to_string(report.blobs[0].area) + " px) and " +
-                                 px_text(report.blobs[1].x, report.blobs[1].y) + " (" +
+                                 pixel_text(report.blobs[1].x, report.blobs[1].y) + " (" +
                                  std::to_string(report.blobs[1].area) + " px)");
   if (report.filled_holes > 0) compute_distance_map(mask, ws.distance);
   if (ws.skeleton.width() != mask.width() || ws.skeleton.height() != mask.height())
@@ -119,18 +175,15 @@ inline traced_rope trace_rope_mask(image_u8& mask, const pipeline_options& opt,
   double w = measure_rope_width(ws.distance, ws.skeleton);
   if (!(w > 0)) w = w0;
   rope_width = w;
-  if (keep) {
-    keep->skeleton = ws.skeleton;
-    keep->rope_width = w;
-  }
+  vis.on_skeleton(ws.skeleton, w);
   skeleton_graph g = extract_points(ws.skeleton);
-  if (keep) keep->points = g;
+  vis.on_points(g);
   g = generate_segments(ws.skeleton, std::move(g));
-  if (keep) keep->segments = g;
+  vis.on_segments(g);
   g = remove_spurs(std::move(g), opt.spur_length * w);
-  if (keep) keep->spurs_removed = g;
+  vis.on_spurs_removed(g);
   g = remove_double_counts(std::move(g));
-  if (keep) keep->single = g;
+  vis.on_single(g);
   g = merge_points(std::move(g), opt.merge_distance * w);
   // Merging can expose new spurs (a junction turned into an end) and new bridges: repeat.
   for (int round = 0; round < 4; ++round) {
@@ -138,8 +191,10 @@ inline traced_rope trace_rope_mask(image_u8& mask, const pipeline_options& opt,
     if (h == g) break;
     g = std::move(h);
   }
-  if (keep) keep->merged = g;
-  return reorder(g, mask, w, opt.reorder, start_pixel);
+  vis.on_merged(g);
+  traced_rope rope = reorder(g, mask, w, opt.reorder, start_pixel);
+  vis.on_rope(rope);
+  return rope;
 }
 
 inline image_u8 stage_one(const frame_view& frame, const pipeline_options& opt,
@@ -166,55 +221,69 @@ inline image_u8 stage_one(const frame_view& frame, const pipeline_options& opt,
   return segment_by_table_model(frame, opt.segmentation, used);
 }
 
-inline kdata run_pipeline(const frame_view& frame, const camera& cam, const pipeline_options& opt,
-                          pipeline_workspace& ws, pipeline_stages* keep) {
-  validate_frame(frame);
-  image_u8 mask = stage_one(frame, opt, keep ? &keep->thresholds : nullptr);
-  const Eigen::Vector2d start_pixel =
-      opt.start ? cam.to_pixel(*opt.start) : Eigen::Vector2d(Eigen::Vector2d::Zero());
-  double w = 0;
-  traced_rope rope = trace_rope_mask(mask, opt, start_pixel, ws, keep, w);
-  if (keep) keep->rope = rope;
-  std::vector<bool> upper =
-      vertical_positions(rope, frame.height, w, opt.vertical, keep ? &keep->heights : nullptr);
-  if (keep) keep->upper = upper;
-  kdata k = to_kdata(rope, upper, cam);
-  if (keep) keep->result = k;
-  return k;
-}
-
 }  // namespace detail
 
-/// One frame → K-data (SPEC §7): stage 1 (the mask: from `opt.background`, `opt.mask`, or the
+/// One frame → K-data (docs/vision.md): stage 1 (the mask: from `opt.background`, `opt.mask`, or the
 /// table model) and its cleanup, Hilditch thinning, the rope width, point extraction, segment
 /// generation, spur removal, double-count removal, point merging (stages 5–7 repeated until
 /// stable), reordering from the start terminal straight through every crossing, and the
-/// vertical positions from the height image. Table positions through `cam`.
+/// vertical positions from the height image, and the K-data (stage 10). Table positions
+/// through `cam`.
 /// Complexity O(W·H) plus small terms in the skeleton's size; see docs/vision.md for timings.
 /// @throws invalid_image naming the pixel when the frame holds no rope, more than one rope,
 /// more than two rope ends, a junction that is not a crossing, a crossing of three strands, or
 /// a crossing without height data; or when the frame, background or mask is malformed.
+/// `vis` sees every stage's result as soon as it exists (`pipeline_visitor`).
+template <PipelineVisitor V>
+[[nodiscard]] kdata extract_kdata(const frame_view& frame, const camera& cam,
+                                  const pipeline_options& opt, pipeline_workspace& ws, V& vis) {
+  validate_frame(frame);
+  background_thresholds thresholds;
+  image_u8 mask = detail::stage_one(frame, opt, &thresholds);
+  if (!opt.mask) vis.on_thresholds(thresholds);
+  const Eigen::Vector2d start_pixel =
+      opt.start ? cam.to_pixel(*opt.start) : Eigen::Vector2d(Eigen::Vector2d::Zero());
+  double w = 0;
+  const traced_rope rope = detail::trace_rope_mask(mask, opt, start_pixel, ws, vis, w);
+  std::vector<crossing_heights> heights;
+  std::vector<bool> upper;
+  try {
+    upper = vertical_positions(rope, frame.height, w, opt.vertical, &heights);
+  } catch (...) {
+    vis.on_heights(heights);
+    throw;
+  }
+  vis.on_heights(heights);
+  vis.on_upper(upper);
+  kdata k = to_kdata(rope, upper, cam);
+  vis.on_kdata(k);
+  return k;
+}
+
+/// `extract_kdata` with no visitor.
 [[nodiscard]] inline kdata extract_kdata(const frame_view& frame, const camera& cam,
                                          const pipeline_options& opt, pipeline_workspace& ws) {
-  return detail::run_pipeline(frame, cam, opt, ws, nullptr);
+  pipeline_visitor none;
+  return extract_kdata(frame, cam, opt, ws, none);
 }
 
 /// `extract_kdata` with a fresh workspace.
 [[nodiscard]] inline kdata extract_kdata(const frame_view& frame, const camera& cam,
                                          const pipeline_options& opt = {}) {
   pipeline_workspace ws;
-  return detail::run_pipeline(frame, cam, opt, ws, nullptr);
+  return extract_kdata(frame, cam, opt, ws);
 }
 
-/// `extract_kdata`, keeping every intermediate stage in `stages` (copies: slower; for
-/// debugging). Each stage's result is stored as soon as it exists, so when a stage throws,
-/// `stages` still holds everything before it (the pictures of `kpo kdata --debug`).
+/// `extract_kdata`, keeping every intermediate stage in `stages` (a `stages_collector`: copies,
+/// slower; for debugging). Each stage's result is stored as soon as it exists, so when a stage
+/// throws, `stages` still holds everything before it (the pictures of `kpo kdata --debug`).
 /// @throws invalid_image as `extract_kdata`.
 inline void extract_kdata_stages(const frame_view& frame, const camera& cam,
                                  const pipeline_options& opt, pipeline_stages& stages) {
   pipeline_workspace ws;
   stages = pipeline_stages{};
-  (void)detail::run_pipeline(frame, cam, opt, ws, &stages);
+  stages_collector keep(stages);
+  (void)extract_kdata(frame, cam, opt, ws, keep);
 }
 
 /// `extract_kdata`, returning every intermediate stage.
@@ -243,8 +312,9 @@ inline void extract_kdata_stages(const frame_view& frame, const camera& cam,
     for (int x = 0; x < mask.width(); ++x) m(x, y) = mask(x, y) != 0 ? 255 : 0;
   pipeline_workspace ws;
   pipeline_stages st;
+  stages_collector keep(st);
   double w = 0;
-  st.rope = detail::trace_rope_mask(m, opt, start_pixel, ws, &st, w);
+  (void)detail::trace_rope_mask(m, opt, start_pixel, ws, keep, w);
   return st;
 }
 

@@ -1,6 +1,8 @@
 /// @file
-/// Stage 8 of the vision pipeline (SPEC §7, thesis §5.2.2 "reordering"): trace the rope from
-/// its start terminal to its end terminal, going straight through every crossing.
+/// Stage 8 of the vision pipeline (docs/vision.md, thesis §5.2.2 "reordering"): trace the rope
+/// from its start terminal to its end terminal, going straight through every crossing. `reorder`
+/// runs seven named phases, each its own function in `kpo::detail` (testable on its own);
+/// stage 10, the K-data of the traced rope, is `to_kdata` in `to_kdata.hpp`.
 #pragma once
 
 #include <Eigen/Core>
@@ -9,13 +11,16 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
+#include "kpo/core/assert.hpp"
 #include "kpo/core/error.hpp"
-#include "kpo/geometry/kdata.hpp"
-#include "kpo/vision/camera.hpp"
+#include "kpo/geometry/intersect.hpp"
 #include "kpo/vision/image.hpp"
 #include "kpo/vision/skeleton_graph.hpp"
 
@@ -141,17 +146,6 @@ inline Eigen::Vector2d branch_direction(const std::vector<Eigen::Vector2d>& px,
   return len > 0 ? Eigen::Vector2d(d / len) : Eigen::Vector2d(1, 0);
 }
 
-// Least-squares intersection of two lines (point a + t·u, point b + s·v); nullopt if parallel.
-inline std::optional<Eigen::Vector2d> intersect(const Eigen::Vector2d& a, const Eigen::Vector2d& u,
-                                                const Eigen::Vector2d& b,
-                                                const Eigen::Vector2d& v) {
-  const double den = u.x() * v.y() - u.y() * v.x();
-  if (std::abs(den) < 1e-9) return std::nullopt;
-  const Eigen::Vector2d d = b - a;
-  const double t = (d.x() * v.y() - d.y() * v.x()) / den;
-  return Eigen::Vector2d(a + t * u);
-}
-
 // Branches leaving the junctions within `radius` of junction `j` (counting a segment between
 // two of them as internal): 6 there means three strands cross at one place.
 inline int branches_near(const skeleton_graph& g, const std::vector<int>& deg, std::size_t j,
@@ -169,40 +163,23 @@ inline int branches_near(const skeleton_graph& g, const std::vector<int>& deg, s
   return total;
 }
 
-}  // namespace detail
 
-/// Stage 8: orders the rope. Checks that the graph (after stage 7) is one open rope — exactly
-/// two ends, every junction a crossing of two strands (four branches), no closed curve — then
-/// pairs the four branches of every crossing into two strands by direction continuity (the
-/// pairing whose pairs are most nearly opposite; no strand may turn by more than
-/// `max_turn`), and
-/// walks from the start terminal along the segments, straight through every crossing, to the
-/// end terminal. The start terminal is the end nearest `start` (pixel coordinates; default:
-/// pixel (0, 0), the image's top-left corner). Each terminal is extended along the rope to the
-/// mask's tip, and each crossing's centre is the intersection of its two strands' lines.
-/// The chain is smoothed by a moving average over ±`smoothing`·w points (the K-data points stay
-/// put); tangents come from chords over ±`tangent_window`·w chain points; at a crossing, the
-/// strand's direction through it.
-/// `mask` is the cleaned mask, `rope_width` the measured width in pixels.
-/// Complexity O(points · segments + chain length).
-/// @throws invalid_image naming the pixel: no rope ends (a closed loop), more than two ends, a
-/// junction that is not a crossing (three, five or more branches, or four that do not pair
-/// into two straight strands), a crossing of three strands (six branches, two crossings closer
-/// than `min_crossing_gap`·w, or three joined pairwise closer than `three_strands`·w), or
-/// strands that the
-/// trace from the start never reaches (a second, closed rope through the crossings).
-[[nodiscard]] inline traced_rope reorder(const skeleton_graph& g, const view_u8& mask,
-                                         double rope_width, const reorder_options& opt = {},
-                                         std::optional<Eigen::Vector2d> start = std::nullopt) {
-  using detail::pixel_text;
-  if (!(rope_width > 0) || !std::isfinite(rope_width))
-    detail::raise<invalid_image>("reorder: the rope width must be positive");
-  const double w = rope_width;
+// The error of a junction with six branches around it, or none.
+[[noreturn]] inline void raise_three_strands(const Eigen::Vector2d& at, const char* why) {
+  detail::raise<invalid_image>("a crossing of three strands at pixel " +
+                               pixel_text(at.x(), at.y()) + " (" + why + ")");
+}
+
+/// Phase 1 of stage 8: the graph is one open rope — no closed loop, every junction a crossing
+/// of two strands (four branches), exactly two ends. Returns the two ends (points of `g`, in
+/// graph order). `deg` = `g.degrees()`, `w` the rope width.
+/// @throws invalid_image as `reorder` (loops, ends, junctions that are not crossings).
+inline std::array<int, 2> rope_ends(const skeleton_graph& g, const std::vector<int>& deg,
+                                    double w, const reorder_options& opt) {
   if (!g.loops.empty())
     detail::raise<invalid_image>(
         "the rope has no ends: its skeleton is a closed loop through pixel " +
         pixel_text(g.loops[0].x, g.loops[0].y));
-  const std::vector<int> deg = g.degrees();
   std::vector<int> ends;
   for (std::size_t i = 0; i < g.points.size(); ++i) {
     const skeleton_point& p = g.points[i];
@@ -212,12 +189,11 @@ inline int branches_near(const skeleton_graph& g, const std::vector<int>& deg, s
     }
     const int d = deg[i];
     if (d == 4) continue;
-    const std::string at = pixel_text(p.centre.x(), p.centre.y());
-    if (d == 6 || detail::branches_near(g, deg, i, opt.three_strands * w) == 6)
-      detail::raise<invalid_image>("a crossing of three strands at pixel " + at +
-                                   " (six branches meet around it)");
-    detail::raise<invalid_image>("the junction at pixel " + at + " is not a crossing: " +
-                                 std::to_string(d) + " branches meet there (a crossing has 4)");
+    if (d == 6 || branches_near(g, deg, i, opt.three_strands * w) == 6)
+      raise_three_strands(p.centre, "six branches meet around it");
+    detail::raise<invalid_image>("the junction at pixel " + pixel_text(p.centre.x(), p.centre.y()) +
+                                 " is not a crossing: " + std::to_string(d) +
+                                 " branches meet there (a crossing has 4)");
   }
   if (ends.empty()) {
     if (g.points.empty()) detail::raise<invalid_image>("no rope: the skeleton is empty");
@@ -235,183 +211,213 @@ inline int branches_near(const skeleton_graph& g, const std::vector<int>& deg, s
                                  "): at pixels " + list + " — more than one rope, or a branch");
   }
   KPO_ASSERT(ends.size() == 2, "segment ends pair up, so ends come in pairs");
+  return {ends[0], ends[1]};
+}
 
-  // Ports of every point.
-  std::vector<std::vector<detail::port>> ports(g.points.size());
+/// The segment ends at every point of `g` (`result[i]`: those at point i, in segment order).
+inline std::vector<std::vector<port>> point_ports(const skeleton_graph& g) {
+  std::vector<std::vector<port>> ports(g.points.size());
   for (std::size_t k = 0; k < g.segments.size(); ++k) {
     ports[static_cast<std::size_t>(g.segments[k].from)].push_back({static_cast<int>(k), true});
     ports[static_cast<std::size_t>(g.segments[k].to)].push_back({static_cast<int>(k), false});
   }
-  // Pair the branches of every crossing; refine its centre.
-  struct crossing_info {
-    int crossing = -1;                       // index into result.crossings
-    std::array<int, 4> partner{0, 1, 2, 3};  // partner[i]: the port paired with port i
-    std::array<Eigen::Vector2d, 4> dir;      // outward branch directions
-    Eigen::Vector2d centre;
+  return ports;
+}
+
+/// The pairing of a crossing's four branches into two strands, as phase 2 of stage 8 finds it.
+struct crossing_pairing {
+  int crossing = -1;                       ///< index into `traced_rope::crossings` (-1: none)
+  std::array<int, 4> partner{0, 1, 2, 3};  ///< partner[b]: the port paired with port b
+  std::array<Eigen::Vector2d, 4> dir;      ///< outward unit direction of each branch
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  ///< where the two strands cross
+  double sin_angle = 1;  ///< |sin| of the angle between the two strands
+};
+
+/// The pairing of four outward branch directions whose pairs are most nearly opposite (the
+/// smallest sum of dot products): `result[b]` is the branch paired with branch b.
+[[nodiscard]] inline std::array<int, 4> pair_branches(const std::array<Eigen::Vector2d, 4>& dir) {
+  static constexpr std::array<std::array<int, 4>, 3> pairings = {
+      {{{1, 0, 3, 2}}, {{2, 3, 0, 1}}, {{3, 2, 1, 0}}}};
+  double best = std::numeric_limits<double>::infinity();
+  std::size_t best_k = 0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    double score = 0;
+    for (std::size_t b = 0; b < 4; ++b)
+      score += dir[b].dot(dir[static_cast<std::size_t>(pairings[k][b])]);
+    if (score < best) {
+      best = score;
+      best_k = k;
+    }
+  }
+  return pairings[best_k];
+}
+
+/// Where the two strands of a paired crossing meet: the intersection of their lines (each
+/// through the mean of its two branches' stretch means, along its through-direction) when the
+/// strands are not too shallow (|sin| > 0.2) and it lies within `w` of the junction's centre
+/// `c`; else `c`. Also returns |sin| of the angle between the strands.
+inline std::pair<Eigen::Vector2d, double> strand_centre(
+    const std::array<std::vector<Eigen::Vector2d>, 4>& px, const crossing_pairing& cp,
+    const Eigen::Vector2d& c, double w, const reorder_options& opt) {
+  const int a0 = 0, a1 = cp.partner[0];
+  int b0 = 1;
+  while (b0 == a1) ++b0;
+  const int b1 = cp.partner[static_cast<std::size_t>(b0)];
+  const auto at = [](int b) { return static_cast<std::size_t>(b); };
+  const Eigen::Vector2d ua = (cp.dir[at(a0)] - cp.dir[at(a1)]).normalized();
+  const Eigen::Vector2d ub = (cp.dir[at(b0)] - cp.dir[at(b1)]).normalized();
+  const auto mean = [&](int b) {
+    return stretch_mean(px[at(b)], c, opt.direction_near * w, opt.direction_far * w);
   };
-  traced_rope rope;
-  std::vector<crossing_info> info(g.points.size());
-  for (std::size_t i = 0; i < g.points.size(); ++i) {
-    if (g.points[i].kind != skeleton_point_kind::junction) continue;
-    crossing_info& ci = info[i];
-    const Eigen::Vector2d c = g.points[i].centre;
-    std::array<std::vector<Eigen::Vector2d>, 4> px;
-    for (int b = 0; b < 4; ++b) {
-      px[static_cast<std::size_t>(b)] = detail::outward(g, ports[i][static_cast<std::size_t>(b)]);
-      ci.dir[static_cast<std::size_t>(b)] = detail::branch_direction(
-          px[static_cast<std::size_t>(b)], c, opt.direction_near * w, opt.direction_far * w);
-    }
-    static constexpr int pairings[3][4] = {{1, 0, 3, 2}, {2, 3, 0, 1}, {3, 2, 1, 0}};
-    double best = std::numeric_limits<double>::infinity();
-    int best_k = 0;
-    for (int k = 0; k < 3; ++k) {
-      double score = 0;
-      for (int b = 0; b < 4; ++b)
-        score += ci.dir[static_cast<std::size_t>(b)].dot(
-            ci.dir[static_cast<std::size_t>(pairings[k][b])]);
-      if (score < best) {
-        best = score;
-        best_k = k;
-      }
-    }
-    for (int b = 0; b < 4; ++b) ci.partner[static_cast<std::size_t>(b)] = pairings[best_k][b];
-    // Each strand must run on through: its branches' directions at most max_turn off opposite.
-    for (int b = 0; b < 4; ++b) {
-      const double cosang = ci.dir[static_cast<std::size_t>(b)].dot(
-          ci.dir[static_cast<std::size_t>(ci.partner[static_cast<std::size_t>(b)])]);
-      if (cosang > -std::cos(opt.max_turn * 3.14159265358979323846 / 180.0)) {
-        if (detail::branches_near(g, deg, i, opt.three_strands * w) == 6)
-          detail::raise<invalid_image>("a crossing of three strands at pixel " +
-                                       pixel_text(c.x(), c.y()) + " (six branches meet around it)");
-        detail::raise<invalid_image>(
-            "the junction at pixel " + pixel_text(c.x(), c.y()) +
-            " is not a crossing: its four branches do not continue straight through it");
-      }
-    }
-    // Centre: where the two strands' lines meet (if well defined and near the junction).
-    const int a0 = 0, a1 = ci.partner[0];
-    int b0 = 1;
-    while (b0 == a1) ++b0;
-    const int b1 = ci.partner[static_cast<std::size_t>(b0)];
-    Eigen::Vector2d ua =
-        ci.dir[static_cast<std::size_t>(a0)] - ci.dir[static_cast<std::size_t>(a1)];
-    Eigen::Vector2d ub =
-        ci.dir[static_cast<std::size_t>(b0)] - ci.dir[static_cast<std::size_t>(b1)];
-    ua.normalize();
-    ub.normalize();
-    auto mean_points = [&](int b) {
-      return detail::stretch_mean(px[static_cast<std::size_t>(b)], c, opt.direction_near * w,
-                                  opt.direction_far * w);
-    };
-    const Eigen::Vector2d pa = 0.5 * (mean_points(a0) + mean_points(a1));
-    const Eigen::Vector2d pb = 0.5 * (mean_points(b0) + mean_points(b1));
-    const double sin_angle = std::abs(ua.x() * ub.y() - ua.y() * ub.x());
-    ci.centre = c;
-    if (sin_angle > 0.2)
-      if (const auto x = detail::intersect(pa, ua, pb, ub); x && (*x - c).norm() <= w)
-        ci.centre = *x;
-    ci.crossing = static_cast<int>(rope.crossings.size());
-    traced_crossing tc;
-    tc.point = static_cast<int>(i);
-    tc.centre = ci.centre;
-    tc.sin_angle = sin_angle;
-    rope.crossings.push_back(tc);
-  }
+  const Eigen::Vector2d pa = 0.5 * (mean(a0) + mean(a1));
+  const Eigen::Vector2d pb = 0.5 * (mean(b0) + mean(b1));
+  const double sin_angle = std::abs(cross2(ua, ub));
+  if (sin_angle > 0.2)
+    if (const auto x = line_intersection(pa, ua, pb, ub); x && (x->point - c).norm() <= w)
+      return {x->point, sin_angle};
+  return {c, sin_angle};
+}
 
-  // Three strands through one place thin into three crossings joined pairwise by short
-  // segments (a tiny triangle); which way round the triangle goes is not in the picture.
-  {
-    // Two crossings closer than a rope width: the strands crossing the same strand there would
-    // overlap each other — three strands meet there (thinning splits them into two 4-way points).
-    for (const auto& sg : g.segments)
-      if (sg.from != sg.to && sg.length < opt.min_crossing_gap * w &&
-          g.points[static_cast<std::size_t>(sg.from)].kind == skeleton_point_kind::junction &&
-          g.points[static_cast<std::size_t>(sg.to)].kind == skeleton_point_kind::junction) {
-        const Eigen::Vector2d at = 0.5 * (g.points[static_cast<std::size_t>(sg.from)].centre +
-                                          g.points[static_cast<std::size_t>(sg.to)].centre);
-        detail::raise<invalid_image>("a crossing of three strands at pixel " +
-                                     pixel_text(at.x(), at.y()) +
-                                     " (two crossings closer than a rope width)");
-      }
-    // Short segments by end point, and the set of point pairs they join: every triangle of
-    // short segments is found from its corners in O(Σ degree²).
-    const double short_len = opt.three_strands * w;
-    std::vector<std::vector<int>> near(g.points.size());
-    std::vector<std::pair<int, int>> joined;
-    for (const auto& sg : g.segments)
-      if (sg.from != sg.to && sg.length < short_len) {
-        near[static_cast<std::size_t>(sg.from)].push_back(sg.to);
-        near[static_cast<std::size_t>(sg.to)].push_back(sg.from);
-        joined.emplace_back(std::min(sg.from, sg.to), std::max(sg.from, sg.to));
-      }
-    std::sort(joined.begin(), joined.end());
-    for (std::size_t c = 0; c < near.size(); ++c) {
-      const auto& nb = near[c];
-      for (std::size_t x = 0; x < nb.size(); ++x)
-        for (std::size_t y = x + 1; y < nb.size(); ++y) {
-          const int u = nb[x], v = nb[y];
-          if (u == v || u == static_cast<int>(c) || v == static_cast<int>(c)) continue;
-          if (!std::binary_search(joined.begin(), joined.end(),
-                                  std::pair{std::min(u, v), std::max(u, v)}))
-            continue;
-          const Eigen::Vector2d at = (g.points[c].centre +
-                                      g.points[static_cast<std::size_t>(u)].centre +
-                                      g.points[static_cast<std::size_t>(v)].centre) /
-                                     3.0;
-          detail::raise<invalid_image>("a crossing of three strands at pixel " +
-                                       pixel_text(at.x(), at.y()) +
-                                       " (three crossings closer than the rope allows)");
-        }
-    }
+/// Phase 2 of stage 8 for junction `i` (four branches, `ports` = its ports): measures each
+/// branch's outward direction, pairs the branches into two strands (`pair_branches`), checks
+/// that each strand turns by at most `max_turn` through the junction, and places the crossing
+/// (`strand_centre`). `crossing` is left for the caller.
+/// @throws invalid_image naming the pixel when a strand turns too much (or six branches meet
+/// around the junction: three strands).
+inline crossing_pairing pair_crossing(const skeleton_graph& g, const std::vector<int>& deg,
+                                      std::size_t i, const std::vector<port>& ports, double w,
+                                      const reorder_options& opt) {
+  crossing_pairing cp;
+  const Eigen::Vector2d c = g.points[i].centre;
+  std::array<std::vector<Eigen::Vector2d>, 4> px;
+  for (std::size_t b = 0; b < 4; ++b) {
+    px[b] = outward(g, ports[b]);
+    cp.dir[b] = branch_direction(px[b], c, opt.direction_near * w, opt.direction_far * w);
   }
+  cp.partner = pair_branches(cp.dir);
+  // Each strand must run on through: its branches' directions at most max_turn off opposite.
+  const double min_cos = -std::cos(opt.max_turn * std::numbers::pi / 180.0);
+  for (std::size_t b = 0; b < 4; ++b)
+    if (cp.dir[b].dot(cp.dir[static_cast<std::size_t>(cp.partner[b])]) > min_cos) {
+      if (branches_near(g, deg, i, opt.three_strands * w) == 6)
+        raise_three_strands(c, "six branches meet around it");
+      detail::raise<invalid_image>(
+          "the junction at pixel " + pixel_text(c.x(), c.y()) +
+          " is not a crossing: its four branches do not continue straight through it");
+    }
+  std::tie(cp.centre, cp.sin_angle) = strand_centre(px, cp, c, w, opt);
+  return cp;
+}
 
-  // The start terminal.
-  const Eigen::Vector2d target = start.value_or(Eigen::Vector2d::Zero());
+/// Phase 3 of stage 8: three strands through one place. Thinning leaves them as two crossings
+/// joined by a segment shorter than `min_crossing_gap`·w (two strands crossing the same strand
+/// cannot be closer without overlapping), or as three crossings joined pairwise by segments
+/// shorter than `three_strands`·w (a tiny triangle, whose way round is not in the picture).
+/// O(Σ degree²) over the short segments.
+/// @throws invalid_image naming the place's pixel.
+inline void reject_three_strands(const skeleton_graph& g, double w, const reorder_options& opt) {
+  const auto centre = [&](int p) { return g.points[static_cast<std::size_t>(p)].centre; };
+  const auto is_junction = [&](int p) {
+    return g.points[static_cast<std::size_t>(p)].kind == skeleton_point_kind::junction;
+  };
+  for (const auto& sg : g.segments)
+    if (sg.from != sg.to && sg.length < opt.min_crossing_gap * w && is_junction(sg.from) &&
+        is_junction(sg.to))
+      raise_three_strands(0.5 * (centre(sg.from) + centre(sg.to)),
+                          "two crossings closer than a rope width");
+  // Short segments by end point, and the set of point pairs they join: every triangle of
+  // short segments is found from its corners.
+  const double short_len = opt.three_strands * w;
+  std::vector<std::vector<int>> near(g.points.size());
+  std::vector<std::pair<int, int>> joined;
+  for (const auto& sg : g.segments)
+    if (sg.from != sg.to && sg.length < short_len) {
+      near[static_cast<std::size_t>(sg.from)].push_back(sg.to);
+      near[static_cast<std::size_t>(sg.to)].push_back(sg.from);
+      joined.emplace_back(std::min(sg.from, sg.to), std::max(sg.from, sg.to));
+    }
+  std::sort(joined.begin(), joined.end());
+  for (std::size_t c = 0; c < near.size(); ++c) {
+    const auto& nb = near[c];
+    for (std::size_t x = 0; x < nb.size(); ++x)
+      for (std::size_t y = x + 1; y < nb.size(); ++y) {
+        const int u = nb[x], v = nb[y];
+        if (u == v || u == static_cast<int>(c) || v == static_cast<int>(c)) continue;
+        if (!std::binary_search(joined.begin(), joined.end(),
+                                std::pair{std::min(u, v), std::max(u, v)}))
+          continue;
+        raise_three_strands((g.points[c].centre + centre(u) + centre(v)) / 3.0,
+                            "three crossings closer than the rope allows");
+      }
+  }
+}
+
+/// Phase 4 of stage 8: of the two rope ends, the start terminal is the one nearest `target`
+/// (pixel coordinates; the first end on a tie). Returns {start, end}.
+[[nodiscard]] inline std::array<int, 2> start_and_end(const skeleton_graph& g,
+                                                      const std::array<int, 2>& ends,
+                                                      const Eigen::Vector2d& target) {
   const auto& e0 = g.points[static_cast<std::size_t>(ends[0])];
   const auto& e1 = g.points[static_cast<std::size_t>(ends[1])];
   const bool first = (e0.centre - target).squaredNorm() <= (e1.centre - target).squaredNorm();
-  const int start_point = first ? ends[0] : ends[1];
-  const int end_point = first ? ends[1] : ends[0];
-  rope.start_point = start_point;
+  return first ? ends : std::array<int, 2>{ends[1], ends[0]};
+}
 
-  // Walk.
+/// Appends chain point `q`, first filling a gap wider than 1.5 px with points 1 px apart (the
+/// chain jumps where it joins a crossing's centre or a tip), so that chain points measure
+/// length.
+inline void append_chain_point(std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& q) {
+  if (!poly.empty()) {
+    const Eigen::Vector2d p0 = poly.back();
+    const double gap = (q - p0).norm();
+    if (gap > 1.5) {
+      const int k = static_cast<int>(std::ceil(gap));
+      for (int j = 1; j < k; ++j) poly.push_back(p0 + (q - p0) * (static_cast<double>(j) / k));
+    }
+  }
+  poly.push_back(q);
+}
+
+/// The strand's direction through each passage, which overrides the chord tangent there:
+/// `dir[k]` at chain point `at[k]`.
+struct passage_tangents {
+  std::vector<Eigen::Vector2d> dir;
+  std::vector<std::size_t> at;
+};
+
+/// Phase 5 of stage 8: walks from `start_point` along the segments, through every crossing to
+/// its paired port, to `end_point`. Fills `rope.polyline` (skeleton pixels, each crossing's
+/// centre once per passage), `point_index`, `crossing_of` and the crossings' `passages`
+/// (`rope.crossings` holds one entry per paired junction); returns the through-directions.
+/// @throws invalid_image naming the pixel if the walk closes on itself or leaves a segment
+/// unwalked (a closed strand that crosses the rope).
+inline passage_tangents walk_rope(const skeleton_graph& g,
+                                  const std::vector<std::vector<port>>& ports,
+                                  const std::vector<crossing_pairing>& pairing, int start_point,
+                                  int end_point, traced_rope& rope) {
+  passage_tangents through;
   std::vector<char> used(g.segments.size(), 0);
   std::vector<Eigen::Vector2d>& poly = rope.polyline;
-  std::vector<Eigen::Vector2d> forced;  // tangent override at crossing passages (index-aligned)
-  std::vector<std::size_t> forced_at;
-  // Appends a chain point, filling a gap wider than 1.5 px with points 1 px apart (the chain
-  // jumps where it joins a crossing's centre or a tip), so chain points measure length.
-  auto append = [&poly](const Eigen::Vector2d& q) {
-    if (!poly.empty()) {
-      const Eigen::Vector2d p0 = poly.back();
-      const double gap = (q - p0).norm();
-      if (gap > 1.5) {
-        const int k = static_cast<int>(std::ceil(gap));
-        for (int j = 1; j < k; ++j) poly.push_back(p0 + (q - p0) * (static_cast<double>(j) / k));
-      }
-    }
-    poly.push_back(q);
-  };
   poly.push_back(g.points[static_cast<std::size_t>(start_point)].centre);
   rope.point_index.push_back(0);
-  detail::port cur = ports[static_cast<std::size_t>(start_point)][0];
+  port cur = ports[static_cast<std::size_t>(start_point)][0];
   for (;;) {
     const skeleton_segment& s = g.segments[static_cast<std::size_t>(cur.segment)];
     KPO_ASSERT(!used[static_cast<std::size_t>(cur.segment)], "each segment is walked once");
     used[static_cast<std::size_t>(cur.segment)] = 1;
     if (cur.at_from)
-      for (const auto& q : s.path) append(Eigen::Vector2d(q.x, q.y));
+      for (const auto& q : s.path) append_chain_point(poly, Eigen::Vector2d(q.x, q.y));
     else
       for (auto it = s.path.rbegin(); it != s.path.rend(); ++it)
-        append(Eigen::Vector2d(it->x, it->y));
+        append_chain_point(poly, Eigen::Vector2d(it->x, it->y));
     const int node = cur.at_from ? s.to : s.from;
     if (node == end_point) {
-      append(g.points[static_cast<std::size_t>(node)].centre);
+      append_chain_point(poly, g.points[static_cast<std::size_t>(node)].centre);
       rope.point_index.push_back(poly.size() - 1);
       break;
     }
-    const crossing_info& ci = info[static_cast<std::size_t>(node)];
-    KPO_ASSERT(ci.crossing >= 0, "an inner point of the walk is a crossing");
+    const crossing_pairing& cp = pairing[static_cast<std::size_t>(node)];
+    KPO_ASSERT(cp.crossing >= 0, "an inner point of the walk is a crossing");
     // Which port of the node did we arrive through?
     const auto& np = ports[static_cast<std::size_t>(node)];
     int in = -1;
@@ -420,24 +426,23 @@ inline int branches_near(const skeleton_graph& g, const std::vector<int>& deg, s
           np[static_cast<std::size_t>(b)].at_from == !cur.at_from)
         in = b;
     KPO_ASSERT(in >= 0, "arrival port found");
-    const int out = ci.partner[static_cast<std::size_t>(in)];
-    append(ci.centre);
+    const int out = cp.partner[static_cast<std::size_t>(in)];
+    append_chain_point(poly, cp.centre);
     rope.point_index.push_back(poly.size() - 1);
     const int passage = static_cast<int>(rope.point_index.size()) - 1;
-    rope.crossing_of.push_back(ci.crossing);
-    traced_crossing& tc = rope.crossings[static_cast<std::size_t>(ci.crossing)];
+    rope.crossing_of.push_back(cp.crossing);
+    traced_crossing& tc = rope.crossings[static_cast<std::size_t>(cp.crossing)];
     KPO_ASSERT(tc.passages[1] == 0, "a crossing is passed twice");
     tc.passages[tc.passages[0] == 0 ? 0 : 1] = passage;
-    Eigen::Vector2d through =
-        ci.dir[static_cast<std::size_t>(out)] - ci.dir[static_cast<std::size_t>(in)];
-    through.normalize();
-    forced.push_back(through);
-    forced_at.push_back(poly.size() - 1);
+    through.dir.push_back(
+        (cp.dir[static_cast<std::size_t>(out)] - cp.dir[static_cast<std::size_t>(in)])
+            .normalized());
+    through.at.push_back(poly.size() - 1);
     cur = np[static_cast<std::size_t>(out)];
     if (used[static_cast<std::size_t>(cur.segment)]) {
       // Only possible if the walk closes on itself, i.e. the strands form a closed curve.
       detail::raise<invalid_image>("the rope's strands through the crossing at pixel " +
-                                   pixel_text(ci.centre.x(), ci.centre.y()) +
+                                   pixel_text(cp.centre.x(), cp.centre.y()) +
                                    " close on themselves");
     }
   }
@@ -451,141 +456,161 @@ inline int branches_near(const skeleton_graph& g, const std::vector<int>& deg, s
                                  pixel_text(at.x(), at.y()) +
                                  " crosses the rope but is not part of it");
   }
-
-  // Tangents: chords over ± h chain points.
-  const int h = std::max(2, static_cast<int>(std::lround(opt.tangent_window * w)));
-  const std::size_t m = poly.size();
-  auto chord = [&](std::size_t i) {
-    const std::size_t lo = i >= static_cast<std::size_t>(h) ? i - static_cast<std::size_t>(h) : 0;
-    const std::size_t hi = std::min(m - 1, i + static_cast<std::size_t>(h));
-    Eigen::Vector2d d = poly[hi] - poly[lo];
-    const double len = d.norm();
-    return len > 0 ? Eigen::Vector2d(d / len) : Eigen::Vector2d(1, 0);
-  };
-  // Terminal tips: extend along the rope while the mask continues (at most tip_extension·w).
-  auto extend = [&](const Eigen::Vector2d& from, const Eigen::Vector2d& dir) {
-    Eigen::Vector2d tip = from;
-    const double max_len = opt.tip_extension * w;
-    for (double t = 0.5; t <= max_len; t += 0.5) {
-      const Eigen::Vector2d q = from + t * dir;
-      const int x = static_cast<int>(std::lround(q.x()));
-      const int y = static_cast<int>(std::lround(q.y()));
-      if (!mask.contains(x, y) || mask(x, y) == 0) break;
-      tip = q;
-    }
-    return tip;
-  };
-  if (m >= 2) {
-    const Eigen::Vector2d d0 = -chord(0);
-    const Eigen::Vector2d d1 = chord(m - 1);
-    const Eigen::Vector2d tip0 = extend(poly.front(), d0);
-    const Eigen::Vector2d tip1 = extend(poly.back(), d1);
-    if ((tip0 - poly.front()).norm() >= 0.5) {
-      // Points from the tip to the old first point, 1 px apart.
-      const Eigen::Vector2d p0 = poly.front();
-      const int k = std::max(1, static_cast<int>(std::ceil((p0 - tip0).norm() - 0.5)));
-      std::vector<Eigen::Vector2d> head;
-      for (int j = 0; j < k; ++j) head.push_back(tip0 + (p0 - tip0) * (static_cast<double>(j) / k));
-      poly.insert(poly.begin(), head.begin(), head.end());
-      const auto shift = head.size();
-      for (std::size_t i = 1; i < rope.point_index.size(); ++i) rope.point_index[i] += shift;
-      for (auto& f : forced_at) f += shift;
-    }
-    if ((tip1 - poly.back()).norm() >= 0.5) {
-      append(tip1);
-      rope.point_index.back() = poly.size() - 1;
-    }
-  }
-  // Smooth the pixel staircase (an 8-connected chain is ~8 % longer than the curve it follows):
-  // a centred moving average over ± `smoothing`·w chain points, narrowed near the K-data points
-  // (tips and crossing centres), which stay where they are.
-  if (const int k = static_cast<int>(std::lround(opt.smoothing * w)); k >= 1 && poly.size() > 2) {
-    std::vector<std::size_t> fixed(rope.point_index.begin(), rope.point_index.end());
-    std::vector<Eigen::Vector2d> out = poly;
-    std::size_t next_fixed = 0;
-    for (std::size_t i = 0; i < poly.size(); ++i) {
-      while (next_fixed < fixed.size() && fixed[next_fixed] < i) ++next_fixed;
-      const std::size_t after = next_fixed < fixed.size() ? fixed[next_fixed] : poly.size() - 1;
-      const std::size_t before = next_fixed > 0 ? fixed[next_fixed - 1] : 0;
-      const std::size_t room = std::min({static_cast<std::size_t>(k), i - before, after - i});
-      if (room == 0) continue;
-      Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-      for (std::size_t j = i - room; j <= i + room; ++j) sum += poly[j];
-      out[i] = sum / static_cast<double>(2 * room + 1);
-    }
-    poly.swap(out);
-  }
-  const std::size_t m2 = poly.size();
-  rope.tangent.resize(m2);
-  for (std::size_t i = 0; i < m2; ++i) {
-    const std::size_t lo = i >= static_cast<std::size_t>(h) ? i - static_cast<std::size_t>(h) : 0;
-    const std::size_t hi = std::min(m2 - 1, i + static_cast<std::size_t>(h));
-    Eigen::Vector2d d = poly[hi] - poly[lo];
-    const double len = d.norm();
-    rope.tangent[i] = len > 0 ? Eigen::Vector2d(d / len) : Eigen::Vector2d(1, 0);
-  }
-  for (std::size_t k = 0; k < forced.size(); ++k) rope.tangent[forced_at[k]] = forced[k];
-  return rope;
+  return through;
 }
 
-/// The K-data of a traced rope (SPEC §6): point 0 the start terminal, points 1..n the passages
-/// in tracing order (`upper[p-1]`: passage p is the upper one of its crossing; partner = the
-/// other passage of the crossing), point n+1 the end terminal; segment s the chain of table
-/// positions from point s−1 to point s with the unit tangent at each chain point, all mapped
-/// through `cam`. A crossing's two passages share its centre.
-/// Complexity O(chain length).
-/// @throws invalid_image if `upper` does not have one entry per passage, or marks both or
-/// neither passage of a crossing upper.
-[[nodiscard]] inline kdata to_kdata(const traced_rope& rope, const std::vector<bool>& upper,
-                                    const camera& cam) {
-  const std::size_t n = rope.crossing_of.size();
-  if (upper.size() != n)
-    detail::raise<invalid_image>("to_kdata: " + std::to_string(upper.size()) +
-                                 " vertical positions for " + std::to_string(n) + " passages");
-  kdata k;
-  k.points.resize(n + 2);
-  auto place = [&](kpoint& p, std::size_t poly_index) {
-    const Eigen::Vector2d& px = rope.polyline[poly_index];
-    p.pixel = px;
-    p.table = cam.to_table(px);
-  };
-  k.points[0].kind = point_kind::start;
-  place(k.points[0], rope.point_index[0]);
-  for (const auto& c : rope.crossings) {
-    const int a = c.passages[0];
-    const int b = c.passages[1];
-    const bool ua = upper[static_cast<std::size_t>(a - 1)];
-    const bool ub = upper[static_cast<std::size_t>(b - 1)];
-    if (ua == ub)
-      detail::raise<invalid_image>("to_kdata: the crossing at pixel " +
-                                   detail::pixel_text(c.centre.x(), c.centre.y()) + " has " +
-                                   (ua ? "two upper passages" : "no upper passage"));
-    for (const int p : {a, b}) {
-      kpoint& kp = k.points[static_cast<std::size_t>(p)];
-      kp.kind = upper[static_cast<std::size_t>(p - 1)] ? point_kind::upper : point_kind::lower;
-      kp.partner = p == a ? b : a;
-      place(kp, rope.point_index[static_cast<std::size_t>(p)]);
-    }
+/// Half-width (in chain points) of the chords that give the tangents: `tangent_window`·w,
+/// at least 2.
+[[nodiscard]] inline int tangent_half_window(double w, const reorder_options& opt) {
+  return std::max(2, static_cast<int>(std::lround(opt.tangent_window * w)));
+}
+
+/// Unit tangent at chain point `i`: the chord from point i − h to point i + h (clamped to the
+/// chain); (1, 0) when the chord is degenerate.
+[[nodiscard]] inline Eigen::Vector2d chord_tangent(const std::vector<Eigen::Vector2d>& poly,
+                                                   std::size_t i, int h) {
+  const std::size_t hh = static_cast<std::size_t>(h);
+  const std::size_t lo = i >= hh ? i - hh : 0;
+  const std::size_t hi = std::min(poly.size() - 1, i + hh);
+  const Eigen::Vector2d d = poly[hi] - poly[lo];
+  const double len = d.norm();
+  return len > 0 ? Eigen::Vector2d(d / len) : Eigen::Vector2d(1, 0);
+}
+
+/// `chord_tangent` at every chain point.
+[[nodiscard]] inline std::vector<Eigen::Vector2d> chord_tangents(
+    const std::vector<Eigen::Vector2d>& poly, int h) {
+  std::vector<Eigen::Vector2d> t(poly.size());
+  for (std::size_t i = 0; i < poly.size(); ++i) t[i] = chord_tangent(poly, i, h);
+  return t;
+}
+
+/// The tip of the mask from `from` along unit `dir`: the farthest point, in steps of half a
+/// pixel up to `max_len`, before the first step off the mask.
+[[nodiscard]] inline Eigen::Vector2d mask_tip(const view_u8& mask, const Eigen::Vector2d& from,
+                                              const Eigen::Vector2d& dir, double max_len) {
+  Eigen::Vector2d tip = from;
+  for (double t = 0.5; t <= max_len; t += 0.5) {
+    const Eigen::Vector2d q = from + t * dir;
+    const int x = static_cast<int>(std::lround(q.x()));
+    const int y = static_cast<int>(std::lround(q.y()));
+    if (!mask.contains(x, y) || mask(x, y) == 0) break;
+    tip = q;
   }
-  k.points[n + 1].kind = point_kind::end;
-  place(k.points[n + 1], rope.point_index[n + 1]);
-  k.segments.resize(n + 1);
-  for (std::size_t s = 0; s <= n; ++s) {
-    ksegment& seg = k.segments[s];
-    const std::size_t lo = rope.point_index[s];
-    const std::size_t hi = rope.point_index[s + 1];
-    seg.chain.reserve(hi - lo + 1);
-    seg.direction.reserve(hi - lo + 1);
-    for (std::size_t i = lo; i <= hi; ++i) {
-      const Eigen::Vector2d& p = rope.polyline[i];
-      const Eigen::Vector2d& t = rope.tangent[i];
-      seg.chain.push_back(cam.to_table(p));
-      Eigen::Vector2d d = cam.to_table(p + 0.5 * t) - cam.to_table(p - 0.5 * t);
-      const double len = d.norm();
-      seg.direction.push_back(len > 0 ? Eigen::Vector2d(d / len) : Eigen::Vector2d(1, 0));
-    }
+  return tip;
+}
+
+/// Phase 6 of stage 8: thinning stops about w/2 short of the rope's tips, so each terminal is
+/// moved along the rope (its chord tangent, half-window `h`) to the mask's tip, at most
+/// `tip_extension`·w, with chain points 1 px apart in between. Shifts `rope.point_index` and
+/// `through.at` by what is put in front.
+inline void extend_terminals(traced_rope& rope, passage_tangents& through, const view_u8& mask,
+                             double w, int h, const reorder_options& opt) {
+  std::vector<Eigen::Vector2d>& poly = rope.polyline;
+  const std::size_t m = poly.size();
+  if (m < 2) return;
+  const double max_len = opt.tip_extension * w;
+  const Eigen::Vector2d tip0 = mask_tip(mask, poly.front(), -chord_tangent(poly, 0, h), max_len);
+  const Eigen::Vector2d tip1 = mask_tip(mask, poly.back(), chord_tangent(poly, m - 1, h), max_len);
+  if ((tip0 - poly.front()).norm() >= 0.5) {
+    // Points from the tip to the old first point, 1 px apart.
+    const Eigen::Vector2d p0 = poly.front();
+    const int k = std::max(1, static_cast<int>(std::ceil((p0 - tip0).norm() - 0.5)));
+    std::vector<Eigen::Vector2d> head;
+    for (int j = 0; j < k; ++j) head.push_back(tip0 + (p0 - tip0) * (static_cast<double>(j) / k));
+    poly.insert(poly.begin(), head.begin(), head.end());
+    const auto shift = head.size();
+    for (std::size_t i = 1; i < rope.point_index.size(); ++i) rope.point_index[i] += shift;
+    for (auto& f : through.at) f += shift;
   }
-  return k;
+  if ((tip1 - poly.back()).norm() >= 0.5) {
+    append_chain_point(poly, tip1);
+    rope.point_index.back() = poly.size() - 1;
+  }
+}
+
+/// Phase 7 of stage 8: smooths the pixel staircase (an 8-connected chain is ~8 % longer than
+/// the curve it follows) by a centred moving average over ± `k` chain points, narrowed near the
+/// `fixed` chain points (sorted: the K-data points, tips and crossing centres), which stay
+/// where they are. Nothing happens for k < 1 or fewer than 3 points.
+inline void smooth_chain(std::vector<Eigen::Vector2d>& poly, const std::vector<std::size_t>& fixed,
+                         int k) {
+  if (k < 1 || poly.size() <= 2) return;
+  std::vector<Eigen::Vector2d> out = poly;
+  std::size_t next_fixed = 0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    while (next_fixed < fixed.size() && fixed[next_fixed] < i) ++next_fixed;
+    const std::size_t after = next_fixed < fixed.size() ? fixed[next_fixed] : poly.size() - 1;
+    const std::size_t before = next_fixed > 0 ? fixed[next_fixed - 1] : 0;
+    const std::size_t room = std::min({static_cast<std::size_t>(k), i - before, after - i});
+    if (room == 0) continue;
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (std::size_t j = i - room; j <= i + room; ++j) sum += poly[j];
+    out[i] = sum / static_cast<double>(2 * room + 1);
+  }
+  poly.swap(out);
+}
+
+}  // namespace detail
+
+/// Stage 8: orders the rope, in named phases (each a function in `kpo::detail`):
+/// 1. `rope_ends` checks that the graph (after stage 7) is one open rope — exactly two ends,
+///    every junction a crossing of two strands (four branches), no closed curve;
+/// 2. `pair_crossing` pairs the four branches of every crossing into two strands by direction
+///    continuity (the pairing whose pairs are most nearly opposite; no strand may turn by more
+///    than `max_turn`) and places the crossing where the two strands' lines meet;
+/// 3. `reject_three_strands` rejects three strands through one place;
+/// 4. `start_and_end`: the start terminal is the end nearest `start` (pixel coordinates;
+///    default: pixel (0, 0), the image's top-left corner);
+/// 5. `walk_rope` walks from the start terminal along the segments, straight through every
+///    crossing, to the end terminal;
+/// 6. `extend_terminals` extends each terminal along the rope to the mask's tip;
+/// 7. `smooth_chain` smooths the chain by a moving average over ±`smoothing`·w points (the
+///    K-data points stay put); then the tangents are chords over ±`tangent_window`·w chain
+///    points (`chord_tangents`), at a crossing the strand's direction through it.
+/// `mask` is the cleaned mask, `rope_width` the measured width in pixels.
+/// Complexity O(points · segments + chain length).
+/// @throws invalid_image naming the pixel: no rope ends (a closed loop), more than two ends, a
+/// junction that is not a crossing (three, five or more branches, or four that do not pair
+/// into two straight strands), a crossing of three strands (six branches, two crossings closer
+/// than `min_crossing_gap`·w, or three joined pairwise closer than `three_strands`·w), or
+/// strands that the trace from the start never reaches (a second, closed rope through the
+/// crossings).
+[[nodiscard]] inline traced_rope reorder(const skeleton_graph& g, const view_u8& mask,
+                                         double rope_width, const reorder_options& opt = {},
+                                         std::optional<Eigen::Vector2d> start = std::nullopt) {
+  if (!(rope_width > 0) || !std::isfinite(rope_width))
+    detail::raise<invalid_image>("reorder: the rope width must be positive");
+  const double w = rope_width;
+  const std::vector<int> deg = g.degrees();
+  const std::array<int, 2> ends = detail::rope_ends(g, deg, w, opt);
+  const std::vector<std::vector<detail::port>> ports = detail::point_ports(g);
+  traced_rope rope;
+  std::vector<detail::crossing_pairing> pairing(g.points.size());
+  for (std::size_t i = 0; i < g.points.size(); ++i) {
+    if (g.points[i].kind != skeleton_point_kind::junction) continue;
+    detail::crossing_pairing& cp = pairing[i];
+    cp = detail::pair_crossing(g, deg, i, ports[i], w, opt);
+    cp.crossing = static_cast<int>(rope.crossings.size());
+    traced_crossing tc;
+    tc.point = static_cast<int>(i);
+    tc.centre = cp.centre;
+    tc.sin_angle = cp.sin_angle;
+    rope.crossings.push_back(tc);
+  }
+  detail::reject_three_strands(g, w, opt);
+  const auto [start_point, end_point] =
+      detail::start_and_end(g, ends, start.value_or(Eigen::Vector2d::Zero()));
+  rope.start_point = start_point;
+  detail::passage_tangents through =
+      detail::walk_rope(g, ports, pairing, start_point, end_point, rope);
+  const int h = detail::tangent_half_window(w, opt);
+  detail::extend_terminals(rope, through, mask, w, h, opt);
+  detail::smooth_chain(rope.polyline, rope.point_index,
+                       static_cast<int>(std::lround(opt.smoothing * w)));
+  rope.tangent = detail::chord_tangents(rope.polyline, h);
+  for (std::size_t k = 0; k < through.dir.size(); ++k) rope.tangent[through.at[k]] = through.dir[k];
+  return rope;
 }
 
 }  // namespace kpo
