@@ -4,8 +4,10 @@
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
+#include <string>
 
 #include "kpo/robot.hpp"
 
@@ -352,4 +354,81 @@ TEST_CASE("bad IK input throws invalid_kinematics", "[robot][error]") {
   std::vector<kpo::dh_joint> rows = arm.chain().joints();
   rows[2].a = 0.1;
   CHECK_THROWS_NAMING(kpo::srs_ik(kpo::serial_chain<7>(rows)), ("joint 3"));
+}
+
+// Issue 14 (fuzzing): with defer_periodic_limits a seed of 1e11 rad for joint 5 or 7 gave a
+// "success" whose FK missed the pose (θ + 2πk near the seed had lost its precision).
+TEST_CASE("deferred periodic limits: huge seeds for joints 5 and 7 are rejected by name",
+          "[robot][error]") {
+  const kpo::pa10 arm;
+  vec7 q;
+  q << 0.2, 0.7, 0.1, 1.4, 0.1, 1.0, 0.5;
+  const Eigen::Isometry3d t = arm.forward(q);
+  kpo::srs_ik_options defer;
+  defer.defer_periodic_limits = true;
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const int j : {4, 6}) {
+    const std::string name = "joint " + std::to_string(j + 1);
+    for (const double big : {1e11, -1e11, 1e16, -1e16, 1e300, 2e6}) {
+      vec7 s = q;
+      s(j) = big;
+      CHECK_THROWS_NAMING(arm.solve(t, s, defer), name + ": seed");
+      CHECK_THROWS_WITH(arm.solve(t, s, defer), Catch::Contains("defer_periodic_limits"));
+      // without deferring, the same seed gives an exact in-limit answer
+      const kpo::srs_ik_result r = arm.solve(t, s);
+      REQUIRE(r.ok());
+      CHECK(arm.chain().within_limits(r.q, 1e-12));
+      CHECK(position_error(t, arm.forward(r.q)) < 1e-9);
+      CHECK(rotation_error(t, arm.forward(r.q)) < 1e-9);
+    }
+    for (const double bad : {inf, -inf, std::nan("")}) {
+      vec7 s = q;
+      s(j) = bad;
+      CHECK_THROWS_NAMING(arm.solve(t, s, defer), name + " is not finite");
+      CHECK_THROWS_NAMING(arm.solve(t, s), name + " is not finite");
+    }
+    // Up to the documented bound the value nearest the seed is taken, and is exact.
+    for (const double far : {1e3, -1e5, kpo::srs_ik::max_deferred_seed - 4}) {
+      vec7 s = q;
+      s(j) = far;
+      const kpo::srs_ik_result r = arm.solve(t, s, defer);
+      REQUIRE(r.ok());
+      CHECK(std::abs(r.q(j) - far) <= pi + 1e-6);
+      CHECK(position_error(t, arm.forward(r.q)) < 1e-9);
+      CHECK(rotation_error(t, arm.forward(r.q)) < 1e-9);
+    }
+  }
+}
+
+// A reported success always reaches the pose within the limits: random poses and seeds of
+// every magnitude the solver accepts, deferred or not, with or without the symmetric grip.
+TEST_CASE("every reported success reaches the pose, whatever the seed", "[robot][property]") {
+  const kpo::pa10 arm;
+  std::mt19937 rng(1414);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::uniform_int_distribution<int> decade(0, 6);
+  int successes = 0;
+  for (int k = 0; k < 300; ++k) {
+    const vec7 q = random_config(arm, rng);
+    const Eigen::Isometry3d t = arm.forward(q);
+    vec7 s;
+    for (int i = 0; i < 7; ++i) s(i) = unit(rng) * std::pow(10.0, decade(rng));
+    kpo::srs_ik_options o;
+    o.defer_periodic_limits = k % 2 == 0;
+    o.symmetric_yaw = k % 3 == 0;
+    const kpo::srs_ik_result r = arm.solve(t, s, o);
+    if (!r.ok()) continue;
+    ++successes;
+    const Eigen::Isometry3d f = arm.forward(r.q);
+    const Eigen::Isometry3d target =
+        r.yaw_flipped ? Eigen::Isometry3d(t * Eigen::AngleAxisd(pi, Eigen::Vector3d::UnitZ())) : t;
+    CHECK(position_error(target, f) < 1e-8);
+    CHECK(rotation_error(target, f) < 1e-8);
+    for (int i = 0; i < 7; ++i) {
+      if (o.defer_periodic_limits && (i == 4 || i == 6)) continue;
+      CHECK(r.q(i) >= arm.lower_limits()(i) - 1e-12);
+      CHECK(r.q(i) <= arm.upper_limits()(i) + 1e-12);
+    }
+  }
+  CHECK(successes > 250);
 }

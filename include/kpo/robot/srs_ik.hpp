@@ -12,12 +12,15 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "kpo/core/error.hpp"
+#include "kpo/geometry/intersect.hpp"
 #include "kpo/robot/detail/arc_set.hpp"
 #include "kpo/robot/ik_result.hpp"
 #include "kpo/robot/serial_chain.hpp"
@@ -63,7 +66,8 @@ struct srs_ik_options {
   bool symmetric_yaw = false;
   /// Joints whose limits span a full turn or more (PA10 joints 5 and 7, ±255°) take the value
   /// nearest the seed even beyond their limits, for a caller that shifts them by whole turns
-  /// afterwards (`plan_joint_path` does, to keep a long hand rotation continuous).
+  /// afterwards (`plan_joint_path` does, to keep a long hand rotation continuous). Their seeds
+  /// must then lie within ±`srs_ik::max_deferred_seed`.
   bool defer_periodic_limits = false;
   /// When the nearest policy must move the arm angle to a feasible interval, it stays this far
   /// inside the interval's end [rad of ψ] (at most half way across).
@@ -162,6 +166,14 @@ class srs_ik {
  public:
   using joint_vector = Eigen::Matrix<double, 7, 1>;
 
+  /// Largest |seed| [rad] of a joint whose value `defer_periodic_limits` takes nearest the seed
+  /// beyond its limits: there θ + 2πk is still exact to about 1e-10 rad (at 1e11 rad it is off
+  /// by 1e-5, at 1e16 by whole radians).
+  static constexpr double max_deferred_seed = 1e6;
+  /// A solution is reported only when FK(q) is this close to the target: position within this
+  /// times the arm's reach [m], rotation entries within this.
+  static constexpr double success_tolerance = 1e-8;
+
   /// @throws invalid_kinematics if `chain` is not of the S-R-S form above (names the joint).
   explicit srs_ik(serial_chain<7> chain) : chain_(std::move(chain)) {
     constexpr double h = std::numbers::pi / 2;
@@ -193,6 +205,9 @@ class srs_ik {
       detail::raise<invalid_kinematics>(
           "S-R-S solver needs positive upper arm (joint 3 d) "
           "and forearm (joint 5 d)");
+    reach_ = std::max(1.0, std::abs(d_bs_) + d_se_ + d_ew_ + std::abs(d_wf_) +
+                               chain_.base().translation().norm() +
+                               chain_.tool().translation().norm());
     plain_frames_ = chain_.base().matrix() == Eigen::Matrix4d::Identity() &&
                     chain_.tool().matrix() == Eigen::Matrix4d::Identity();
     for (int i = 0; i < 7; ++i) {
@@ -216,12 +231,15 @@ class srs_ik {
 
   /// Solves for `pose` (tool frame in the reference frame) choosing by `opt.policy`, with
   /// `seed` as the previous (or current) configuration.
-  /// @throws invalid_kinematics if `seed` is not 7 finite values or `pose` is not a finite
-  ///   rigid transform (rotation orthonormal to 1e-6).
+  /// A success is checked against the pose (FK(q) within `success_tolerance`; never failed in
+  /// the tests, reported as `ik_status::not_converged` if it did).
+  /// @throws invalid_kinematics if `seed` is not 7 finite values (naming the joint), if with
+  ///   `defer_periodic_limits` a joint it applies to has |seed| > `max_deferred_seed` (naming
+  ///   the joint), or if `pose` is not a finite rigid transform (rotation orthonormal to 1e-6).
   template <class D>
   [[nodiscard]] srs_ik_result solve(const Eigen::Isometry3d& pose, const Eigen::MatrixBase<D>& seed,
                                     const srs_ik_options& opt = {}) const {
-    chain_.check_joints(seed);
+    check_seed(seed, opt);
     const joint_vector s = seed;
     return solve_impl(pose, &s, opt);
   }
@@ -244,10 +262,8 @@ class srs_ik {
     if (sp.status != ik_status::success) return out;
     for (int e = 0; e < sp.elbows; ++e) {
       const detail::srs_elbow& el = sp.elbow[u(e)];
-      if (el.degenerate || !elbow_matches(el, branch.elbow, sp.elbows)) continue;
-      bool ok4 = false;
-      (void)pick(3, el.theta4, center(3), 2 * std::numbers::pi, false, ok4);
-      if (!ok4) continue;
+      if (el.degenerate || !elbow_matches(el, branch.elbow, sp.elbows) || !elbow_in_limits(el))
+        continue;
       const detail::srs_branch_fn fn = make_fn(el, branch);
       const detail::arc_set arcs = feasible(fn, symmetric_yaw);
       for (int i = 0; i < arcs.size(); ++i) out.push_back(arcs[i]);
@@ -724,8 +740,9 @@ class srs_ik {
   bool on_limit_arc(int j, int k, double x, double y) const {
     const double c0 = lim_c_[u(j)][u(k)], s0 = lim_s_[u(j)][u(k)];
     const double c1 = lim_c_[u(j)][u(k + 1)], s1 = lim_s_[u(j)][u(k + 1)];
-    const double from_lo = c0 * y - s0 * x;  // cross(u_lo, v)
-    const double to_hi = x * s1 - y * c1;    // cross(v, u_hi)
+    const Eigen::Vector2d v(x, y);
+    const double from_lo = cross2(Eigen::Vector2d(c0, s0), v);
+    const double to_hi = cross2(v, Eigen::Vector2d(c1, s1));
     if (th_width_[u(j)] <= std::numbers::pi) return from_lo >= 0 && to_hi >= 0;
     return !(to_hi < 0 && from_lo < 0);  // not strictly inside the (short) complement
   }
@@ -898,170 +915,241 @@ class srs_ik {
     return (a - b).squaredNorm();
   }
 
+  static srs_ik_result failure(ik_status s) {
+    srs_ik_result r;
+    r.status = s;
+    return r;
+  }
+
+  // The seed as the policies see it: its joints, branch and arm angle.
+  struct seed_info {
+    const joint_vector* q = nullptr;
+    srs_branch branch{};
+    double psi = 0.0;
+  };
+
+  // The branches a policy chooses among: in-limit θ4, not degenerate, the requested branch
+  // only, and only the seed's when it is kept. `seed`: index of the seed's branch, or −1.
+  struct branch_set {
+    std::array<detail::srs_branch_fn, 8> fn;
+    int n = 0;
+    int seed = -1;
+  };
+
+  // A seed passes `check_joints`; a joint whose value is taken nearest the seed beyond its
+  // limits (`defer_periodic_limits`) must also be small enough that θ + 2πk near it keeps the
+  // precision of θ.
+  template <class D>
+  void check_seed(const Eigen::MatrixBase<D>& seed, const srs_ik_options& opt) const {
+    chain_.check_joints(seed);
+    if (!opt.defer_periodic_limits) return;
+    for (int i = 0; i < 7; ++i)
+      if (periodic(i) && !(std::abs(seed(i)) <= max_deferred_seed))
+        detail::raise<invalid_kinematics>(
+            "joint " + std::to_string(i + 1) + ": seed " + number_text(seed(i)) +
+            " rad is too large for defer_periodic_limits (at most " +
+            number_text(max_deferred_seed) + " rad, beyond which θ + 2πk loses precision)");
+  }
+
+  static std::string number_text(double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", x);
+    return buf;
+  }
+
+  bool elbow_in_limits(const detail::srs_elbow& el) const {
+    bool ok4 = false;
+    (void)pick(3, el.theta4, center(3), 2 * std::numbers::pi, false, ok4);
+    return ok4;
+  }
+
+  // A reported success is checked against the pose: FK(q) within `success_tolerance` of the
+  // target (with the flange turned by π about its z axis when the yaw is flipped), else
+  // `not_converged`.
+  srs_ik_result checked(srs_ik_result r, const Eigen::Isometry3d& pose) const {
+    if (!r.ok()) return r;
+    const Eigen::Isometry3d t = chain_.forward(r.q);
+    Eigen::Isometry3d target = pose;
+    if (r.yaw_flipped) {
+      Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+      turn.linear().leftCols<2>() *= -1.0;  // Rz(π)
+      target = plain_frames_ ? pose * turn : pose * chain_.tool().inverse() * turn * chain_.tool();
+    }
+    const double dp = (t.translation() - target.translation()).norm();
+    const double dr = (t.linear() - target.linear()).cwiseAbs().maxCoeff();
+    if (!(dp <= success_tolerance * reach_) || !(dr <= success_tolerance))
+      return failure(ik_status::not_converged);
+    return r;
+  }
+
   srs_ik_result solve_impl(const Eigen::Isometry3d& pose, const joint_vector* seed,
                            const srs_ik_options& opt) const {
     check_pose(pose);
     detail::srs_pose sp = analyse(pose, false);
-    srs_ik_result fail;
-    if (sp.status != ik_status::success) {
-      fail.status = sp.status;
-      return fail;
-    }
-    fail.status = ik_status::joint_limits;
-    const bool yaw = opt.symmetric_yaw;
-    const bool defer = opt.defer_periodic_limits && seed;
-    const double inf = std::numeric_limits<double>::infinity();
-
-    srs_branch seed_branch{};
-    double seed_psi = 0.0;
+    if (sp.status != ik_status::success) return failure(sp.status);
+    seed_info si;
     if (seed) {
       const joint_vector th = chain_.dh_angles(*seed);
-      seed_branch = branch_of_dh(th);
-      seed_psi = arm_angle_of(th);
+      si = {seed, branch_of_dh(th), arm_angle_of(th)};
     }
+    const bool defer = opt.defer_periodic_limits && seed;
     const bool nearest = seed && opt.policy == srs_policy::nearest && !opt.arm_angle;
-
-    // Fast path of the nearest policy, with only the seed's elbow analysed: the seed's branch
-    // at the seed's arm angle, refined towards the seed. Refined only when that arm angle is
-    // feasible — for a nearby seed (a path) the common case, which ends here.
     bool tried_fast = false;
-    if (nearest) {
-      const int e = sp.elbows == 1 || seed_branch.elbow > 0 ? 0 : 1;
-      fill_elbow(sp, e);
-      const detail::srs_elbow& el = sp.elbow[u(e)];
-      bool ok4 = false;
-      (void)pick(3, el.theta4, center(3), 2 * std::numbers::pi, false, ok4);
-      const bool allowed = !opt.branch || (opt.branch->shoulder == seed_branch.shoulder &&
-                                           opt.branch->wrist == seed_branch.wrist &&
-                                           elbow_matches(el, opt.branch->elbow, sp.elbows));
-      if (!el.degenerate && ok4 && allowed) {
-        tried_fast = true;
-        const detail::srs_branch_fn fn = make_fn(el, seed_branch);
-        double th[7], dth[7];
-        theta_fast(fn, seed_psi, th, dth);
-        if (joints_from(th, seed, yaw, defer).in_limits) {
-          const refined rf = refine_nearest(fn, seed_psi, -inf, inf, *seed, yaw, 2, true, th, dth);
-          const candidate c = evaluate_refined(fn, sp, rf, *seed, yaw, defer);
-          if (c.in_limits) return finish(c, fn);
-        }
-      }
-    }
+    if (nearest)
+      if (const auto r = solve_nearest_fast(sp, si, opt, defer, tried_fast))
+        return checked(*r, pose);
     finish_analysis(sp);
-    if (sp.status != ik_status::success) {
-      fail.status = sp.status;
-      return fail;
-    }
+    if (sp.status != ik_status::success) return failure(sp.status);
+    const branch_set bs = candidate_branches(sp, si, opt);
+    if (bs.n == 0) return failure(ik_status::joint_limits);
+    if (opt.arm_angle) return checked(solve_at_arm_angle(sp, bs, si, *opt.arm_angle, opt, defer), pose);
+    if (nearest) return checked(solve_nearest(sp, bs, si, opt, defer, tried_fast), pose);
+    return checked(solve_max_margin(sp, bs, opt), pose);
+  }
 
-    // Candidate branches: in-limit θ4, not degenerate, and the seed's branch when kept.
-    std::array<detail::srs_branch_fn, 8> fns;
-    int nfn = 0, seed_fn = -1;
+  // Fast path of the nearest policy, with only the seed's elbow analysed: the seed's branch
+  // at the seed's arm angle, refined towards the seed. Refined only when that arm angle is
+  // feasible — for a nearby seed (a path) the common case, which ends here. `tried`: whether
+  // the seed's branch was refined from the seed's arm angle (the general path need not again).
+  std::optional<srs_ik_result> solve_nearest_fast(detail::srs_pose& sp, const seed_info& si,
+                                                  const srs_ik_options& opt, bool defer,
+                                                  bool& tried) const {
+    const bool yaw = opt.symmetric_yaw;
+    const int e = sp.elbows == 1 || si.branch.elbow > 0 ? 0 : 1;
+    fill_elbow(sp, e);
+    const detail::srs_elbow& el = sp.elbow[u(e)];
+    const bool allowed = !opt.branch || (opt.branch->shoulder == si.branch.shoulder &&
+                                         opt.branch->wrist == si.branch.wrist &&
+                                         elbow_matches(el, opt.branch->elbow, sp.elbows));
+    if (el.degenerate || !elbow_in_limits(el) || !allowed) return std::nullopt;
+    tried = true;
+    const detail::srs_branch_fn fn = make_fn(el, si.branch);
+    double th[7], dth[7];
+    theta_fast(fn, si.psi, th, dth);
+    if (!joints_from(th, si.q, yaw, defer).in_limits) return std::nullopt;
+    const double inf = std::numeric_limits<double>::infinity();
+    const refined rf = refine_nearest(fn, si.psi, -inf, inf, *si.q, yaw, 2, true, th, dth);
+    const candidate c = evaluate_refined(fn, sp, rf, *si.q, yaw, defer);
+    if (!c.in_limits) return std::nullopt;
+    return finish(c, fn);
+  }
+
+  branch_set candidate_branches(const detail::srs_pose& sp, const seed_info& si,
+                                const srs_ik_options& opt) const {
+    branch_set bs;
     for (int e = 0; e < sp.elbows; ++e) {
       const detail::srs_elbow& el = sp.elbow[u(e)];
-      if (el.degenerate) continue;
-      bool ok4 = false;
-      (void)pick(3, el.theta4, center(3), 2 * std::numbers::pi, false, ok4);
-      if (!ok4) continue;
+      if (el.degenerate || !elbow_in_limits(el)) continue;
       for (int b = 0; b < 4; ++b) {
         const srs_branch br{(b & 1) ? -1 : 1, el.theta4 < 0 ? -1 : 1, (b & 2) ? -1 : 1};
-        const bool is_seed = seed && br.shoulder == seed_branch.shoulder &&
-                             br.wrist == seed_branch.wrist &&
-                             elbow_matches(el, seed_branch.elbow, sp.elbows);
-        if (opt.keep_branch && seed && !is_seed) continue;
+        const bool is_seed = si.q && br.shoulder == si.branch.shoulder &&
+                             br.wrist == si.branch.wrist &&
+                             elbow_matches(el, si.branch.elbow, sp.elbows);
+        if (opt.keep_branch && si.q && !is_seed) continue;
         if (opt.branch && !(br.shoulder == opt.branch->shoulder && br.wrist == opt.branch->wrist &&
                             elbow_matches(el, opt.branch->elbow, sp.elbows)))
           continue;
-        if (is_seed) seed_fn = nfn;
-        fns[u(nfn++)] = make_fn(el, br);
+        if (is_seed) bs.seed = bs.n;
+        bs.fn[u(bs.n++)] = make_fn(el, br);
       }
     }
-    if (nfn == 0) return fail;
+    return bs;
+  }
 
-    // A requested arm angle: the best branch there.
-    if (opt.arm_angle) {
-      const double psi = *opt.arm_angle;
-      if (!std::isfinite(psi)) detail::raise<invalid_kinematics>("arm angle is not finite");
-      int best = -1;
-      candidate bc;
-      for (int f = 0; f < nfn; ++f) {
-        candidate c = evaluate(fns[u(f)], sp, psi, seed, yaw, defer);
-        if (!c.in_limits) continue;
-        c.score = seed ? -distance2(c.q, *seed) : margin_of(c.th.data(), c.q, fns[u(f)].branch);
-        if (best < 0 || c.score > bc.score) {
-          best = f;
-          bc = c;
-        }
+  // A requested arm angle: the best branch there (nearest the seed, or the largest margin).
+  srs_ik_result solve_at_arm_angle(const detail::srs_pose& sp, const branch_set& bs,
+                                   const seed_info& si, double psi, const srs_ik_options& opt,
+                                   bool defer) const {
+    if (!std::isfinite(psi)) detail::raise<invalid_kinematics>("arm angle is not finite");
+    int best = -1;
+    candidate bc;
+    for (int f = 0; f < bs.n; ++f) {
+      const detail::srs_branch_fn& fn = bs.fn[u(f)];
+      candidate c = evaluate(fn, sp, psi, si.q, opt.symmetric_yaw, defer);
+      if (!c.in_limits) continue;
+      c.score = si.q ? -distance2(c.q, *si.q) : margin_of(c.th.data(), c.q, fn.branch);
+      if (best < 0 || c.score > bc.score) {
+        best = f;
+        bc = c;
       }
-      return best < 0 ? fail : finish(bc, fns[u(best)]);
     }
+    return best < 0 ? failure(ik_status::joint_limits) : finish(bc, bs.fn[u(best)]);
+  }
 
-    if (nearest) {
-      // The seed's branch: the feasible arm angle nearest the seed's, refined.
-      if (seed_fn >= 0) {
-        const detail::srs_branch_fn& fn = fns[u(seed_fn)];
-        double psi = seed_psi;
-        candidate c;
-        if (!tried_fast) {
-          c = evaluate_refined(fn, sp, refine_nearest(fn, seed_psi, -inf, inf, *seed, yaw, 2),
-                               *seed, yaw, defer);
-          if (c.in_limits) return finish(c, fn);
-        }
-        const detail::arc_set arcs = feasible(fn, yaw);
-        if (!arcs.empty()) {
-          psi = arcs.nearest(seed_psi, opt.boundary_margin);
-          double lo = psi, hi = psi;
-          arcs.containing(psi, lo, hi);
-          const double m = std::min(opt.boundary_margin, 0.5 * (hi - lo));
-          c = evaluate_refined(fn, sp, refine_nearest(fn, psi, lo + m, hi - m, *seed, yaw, 2),
-                               *seed, yaw, defer);
-          if (c.in_limits) return finish(c, fn);
-          c = evaluate(fn, sp, 0.5 * (lo + hi), seed, yaw, defer);
-          if (c.in_limits) return finish(c, fn);
-        }
-        if (opt.keep_branch) return fail;
+  // The nearest policy on one branch's feasible arm angles: the one nearest the seed's, kept
+  // `boundary_margin` inside its interval and refined towards the seed; failing that, the
+  // interval's middle. Not `in_limits` when neither is (or the branch has no feasible angle).
+  candidate nearest_on_arcs(const detail::srs_branch_fn& fn, const detail::srs_pose& sp,
+                            const seed_info& si, const srs_ik_options& opt, bool defer) const {
+    const bool yaw = opt.symmetric_yaw;
+    const detail::arc_set arcs = feasible(fn, yaw);
+    if (arcs.empty()) return candidate{};
+    const double psi = arcs.nearest(si.psi, opt.boundary_margin);
+    double lo = psi, hi = psi;
+    arcs.containing(psi, lo, hi);
+    const double m = std::min(opt.boundary_margin, 0.5 * (hi - lo));
+    candidate c = evaluate_refined(fn, sp, refine_nearest(fn, psi, lo + m, hi - m, *si.q, yaw, 2),
+                                   *si.q, yaw, defer);
+    if (!c.in_limits) c = evaluate(fn, sp, 0.5 * (lo + hi), si.q, yaw, defer);
+    return c;
+  }
+
+  // The nearest policy: the seed's branch, refined from the seed's arm angle (unless the fast
+  // path did so) or on its feasible arcs; when it has none (and may be left), the nearest
+  // solution of any other branch.
+  srs_ik_result solve_nearest(const detail::srs_pose& sp, const branch_set& bs,
+                              const seed_info& si, const srs_ik_options& opt, bool defer,
+                              bool tried_fast) const {
+    const bool yaw = opt.symmetric_yaw;
+    if (bs.seed >= 0) {
+      const detail::srs_branch_fn& fn = bs.fn[u(bs.seed)];
+      if (!tried_fast) {
+        const double inf = std::numeric_limits<double>::infinity();
+        const candidate c = evaluate_refined(
+            fn, sp, refine_nearest(fn, si.psi, -inf, inf, *si.q, yaw, 2), *si.q, yaw, defer);
+        if (c.in_limits) return finish(c, fn);
       }
-      // The seed's branch is infeasible: the nearest solution of any other branch.
-      int best = -1;
-      candidate bc;
-      for (int f = 0; f < nfn; ++f) {
-        if (f == seed_fn) continue;
-        const detail::srs_branch_fn& fn = fns[u(f)];
-        const detail::arc_set arcs = feasible(fn, yaw);
-        if (arcs.empty()) continue;
-        double psi = arcs.nearest(seed_psi, opt.boundary_margin);
-        double lo = psi, hi = psi;
-        arcs.containing(psi, lo, hi);
-        const double m = std::min(opt.boundary_margin, 0.5 * (hi - lo));
-        candidate c = evaluate_refined(
-            fn, sp, refine_nearest(fn, psi, lo + m, hi - m, *seed, yaw, 2), *seed, yaw, defer);
-        if (!c.in_limits) c = evaluate(fn, sp, 0.5 * (lo + hi), seed, yaw, defer);
-        if (!c.in_limits) continue;
-        c.score = -distance2(c.q, *seed);
-        if (best < 0 || c.score > bc.score) {
-          best = f;
-          bc = c;
-        }
-      }
-      return best < 0 ? fail : finish(bc, fns[u(best)]);
+      const candidate c = nearest_on_arcs(fn, sp, si, opt, defer);
+      if (c.in_limits) return finish(c, fn);
+      if (opt.keep_branch) return failure(ik_status::joint_limits);
     }
+    int best = -1;
+    candidate bc;
+    for (int f = 0; f < bs.n; ++f) {
+      if (f == bs.seed) continue;
+      candidate c = nearest_on_arcs(bs.fn[u(f)], sp, si, opt, defer);
+      if (!c.in_limits) continue;
+      c.score = -distance2(c.q, *si.q);
+      if (best < 0 || c.score > bc.score) {
+        best = f;
+        bc = c;
+      }
+    }
+    return best < 0 ? failure(ik_status::joint_limits) : finish(bc, bs.fn[u(best)]);
+  }
 
-    // Maximum margin over every candidate branch and feasible interval.
+  // The maximum-margin policy: the largest margin over every candidate branch and feasible
+  // interval.
+  srs_ik_result solve_max_margin(const detail::srs_pose& sp, const branch_set& bs,
+                                 const srs_ik_options& opt) const {
+    const bool yaw = opt.symmetric_yaw;
     int best = -1;
     double best_psi = 0.0, best_m = -std::numeric_limits<double>::infinity();
-    for (int f = 0; f < nfn; ++f) {
-      const detail::arc_set arcs = feasible(fns[u(f)], yaw);
+    for (int f = 0; f < bs.n; ++f) {
+      const detail::arc_set arcs = feasible(bs.fn[u(f)], yaw);
       double fm = best_m;
       for (int i = 0; i < arcs.size(); ++i)
-        maximise_margin(fns[u(f)], arcs[i].lower, arcs[i].upper, yaw, best_psi, fm);
+        maximise_margin(bs.fn[u(f)], arcs[i].lower, arcs[i].upper, yaw, best_psi, fm);
       if (fm > best_m) {
         best_m = fm;
         best = f;
       }
     }
-    if (best < 0) return fail;
+    if (best < 0) return failure(ik_status::joint_limits);
     // best_psi belongs to the last improving branch, which is `best`.
-    candidate c = evaluate(fns[u(best)], sp, best_psi, nullptr, yaw, false);
-    if (!c.in_limits) return fail;
-    return finish(c, fns[u(best)]);
+    const candidate c = evaluate(bs.fn[u(best)], sp, best_psi, nullptr, yaw, false);
+    if (!c.in_limits) return failure(ik_status::joint_limits);
+    return finish(c, bs.fn[u(best)]);
   }
 
   serial_chain<7> chain_;
@@ -1071,6 +1159,7 @@ class srs_ik {
   // cos and sin of each joint's DH limits: lo, hi, lo + π, hi + π
   std::array<std::array<double, 4>, 7> lim_c_{}, lim_s_{};
   bool plain_frames_ = true;
+  double reach_ = 1.0;  // scale of the position check [m]: the arm's length, at least 1
 };
 
 }  // namespace kpo
