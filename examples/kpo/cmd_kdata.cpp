@@ -143,23 +143,40 @@ int run(kpo::tool::context& ctx) {
   }
   if (start) opt.start = kpo::tool::parse_start_point(*start);
 
-  kpo::pipeline_stages st;
-  try {
-    kpo::extract_kdata_stages(f.view(), cam, opt, st);
-  } catch (const kpo::invalid_input& e) {
-    if (debug) write_debug(*debug, f, cam, st, e.what());
-    throw;
+  // --debug keeps every stage (the ready-made stages_collector); otherwise the text output
+  // needs only the rope width, which a one-hook visitor records.
+  struct rope_width_visitor : kpo::pipeline_visitor {
+    double rope_width = 0;
+    void on_skeleton(const kpo::image_u8&, double w) { rope_width = w; }
+  };
+  kpo::pipeline_workspace ws;
+  kpo::kdata k;
+  double width_px = 0;
+  if (debug) {
+    kpo::pipeline_stages st;
+    kpo::stages_collector keep(st);
+    try {
+      k = kpo::extract_kdata(f.view(), cam, opt, ws, keep);
+    } catch (const kpo::invalid_input& e) {
+      write_debug(*debug, f, cam, st, e.what());
+      throw;
+    }
+    write_debug(*debug, f, cam, st, "");
+    width_px = st.rope_width;
+  } else {
+    rope_width_visitor width;
+    k = kpo::extract_kdata(f.view(), cam, opt, ws, width);
+    width_px = width.rope_width;
   }
-  if (debug) write_debug(*debug, f, cam, st, "");
-  const kpo::pdata p = kpo::kdata_to_pdata(st.result);
+  const kpo::pdata p = kpo::kdata_to_pdata(k);
   if (json) {
     nlohmann::ordered_json j;
-    j["kdata"] = nlohmann::json(st.result);
+    j["kdata"] = nlohmann::json(k);
     j["pdata"] =
         nlohmann::ordered_json{{"sigma", p.sigma_row()}, {"attr", nlohmann::json(p)["attr"]}};
     ctx.out << j.dump() << '\n';
   } else {
-    print_text(ctx.out, st.result, p, st.rope_width);
+    print_text(ctx.out, k, p, width_px);
   }
   return kpo::tool::success;
 }

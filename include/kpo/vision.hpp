@@ -20,4 +20,5 @@
 #include "kpo/vision/segments.hpp"
 #include "kpo/vision/skeleton_graph.hpp"
 #include "kpo/vision/spurs.hpp"
+#include "kpo/vision/to_kdata.hpp"
 #include "kpo/vision/vertical.hpp"

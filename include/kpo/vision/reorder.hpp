@@ -59,6 +59,7 @@ struct traced_crossing {
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();  ///< pixel coordinates
   std::array<int, 2> passages{0, 0};                 ///< its two passages (1..n), in order
   double sin_angle = 1;                              ///< |sin| of the angle between the two strands
+  friend bool operator==(const traced_crossing&, const traced_crossing&) = default;
 };
 
 /// The rope traced from the start terminal to the end terminal: one polyline in pixel
