@@ -968,6 +968,7 @@ class srs_ik {
   // `not_converged`.
   srs_ik_result checked(srs_ik_result r, const Eigen::Isometry3d& pose) const {
     if (!r.ok()) return r;
+    if (!r.q.allFinite()) return failure(ik_status::not_converged);
     const Eigen::Isometry3d t = chain_.forward(r.q);
     Eigen::Isometry3d target = pose;
     if (r.yaw_flipped) {
