@@ -19,7 +19,7 @@
 
 #include "kpo/planning/plan_from_frames.hpp"
 #include "kpo/sim/demonstration.hpp"
-#include "kpo/sim/plan_check.hpp"
+#include "kpo/testing/plan_check.hpp"
 #include "kpo/sim/rope_renderer.hpp"
 
 int main(int argc, char** argv) {

@@ -8,4 +8,3 @@
 #include "kpo/sim/synthetic_source.hpp"
 #include "kpo/sim/demonstration.hpp"
 #include "kpo/sim/knot_demonstrations.hpp"
-#include "kpo/sim/plan_check.hpp"

@@ -8,7 +8,7 @@
 
 #include "kpo/sim/demonstration.hpp"
 #include "kpo/sim/knot_demonstrations.hpp"
-#include "kpo/sim/plan_check.hpp"
+#include "kpo/testing/plan_check.hpp"
 #include "kpo/sim/rope_renderer.hpp"
 
 namespace {

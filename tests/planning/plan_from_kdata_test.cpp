@@ -7,7 +7,7 @@
 #include "kpo/planning/plan_from_frames.hpp"
 #include "kpo/sim/demonstration.hpp"
 #include "kpo/sim/knot_demonstrations.hpp"
-#include "kpo/sim/plan_check.hpp"
+#include "kpo/testing/plan_check.hpp"
 
 namespace {
 

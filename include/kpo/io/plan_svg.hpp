@@ -16,7 +16,6 @@
 #include "kpo/geometry/kdata.hpp"
 #include "kpo/io/svg.hpp"
 #include "kpo/planning/plan.hpp"
-#include "kpo/planning/plan_from_frames.hpp"
 
 namespace kpo {
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -99,6 +100,28 @@ struct plan {
   std::vector<plan_step> steps;
   std::optional<knot_summary> knot;
   friend bool operator==(const plan&, const plan&) = default;
+};
+
+/// A step of the demonstration that no single movement primitive explains (two moves in one
+/// step, or a vision error that changed the topology): both states, with the frames they came
+/// from. `step` is the index in `plan.states` of the state before.
+struct unexplained_step {
+  std::size_t step = 0;
+  int frame_before = 0;
+  int frame_after = 0;
+  pdata before;
+  pdata after;
+  kdata k_before;
+  kdata k_after;
+};
+
+/// The result of planning: the plan — complete, or up to the state before the first
+/// unexplained step — and that step, if there is one (never silently dropped).
+struct planning_result {
+  kpo::plan plan;
+  std::optional<unexplained_step> unexplained;
+  /// True if every step was explained.
+  [[nodiscard]] bool ok() const noexcept { return !unexplained.has_value(); }
 };
 
 /// True if `x` explains the transition `before → after` as `identify` means it (SPEC §4):

@@ -37,28 +37,6 @@ struct planning_options {
   identify_options identification;
 };
 
-/// A step of the demonstration that no single movement primitive explains (two moves in one
-/// step, or a vision error that changed the topology): both states, with the frames they came
-/// from. `step` is the index in `plan.states` of the state before.
-struct unexplained_step {
-  std::size_t step = 0;
-  int frame_before = 0;
-  int frame_after = 0;
-  pdata before;
-  pdata after;
-  kdata k_before;
-  kdata k_after;
-};
-
-/// The result of planning: the plan — complete, or up to the state before the first
-/// unexplained step — and that step, if there is one (never silently dropped).
-struct planning_result {
-  kpo::plan plan;
-  std::optional<unexplained_step> unexplained;
-  /// True if every step was explained.
-  [[nodiscard]] bool ok() const noexcept { return !unexplained.has_value(); }
-};
-
 namespace detail {
 
 // Orients `k` to continue the previous frame's tracking: of the two ways to assign its ends to

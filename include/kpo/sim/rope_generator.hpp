@@ -23,26 +23,11 @@
 #include "kpo/geometry/kdata_ops.hpp"
 #include "kpo/geometry/kdata_to_pdata.hpp"
 #include "kpo/sim/detail/random.hpp"
+#include "kpo/sim/rope_centreline.hpp"
 #include "kpo/topology/pdata.hpp"
 #include "kpo/vision/camera.hpp"
 
 namespace kpo {
-
-/// A rope's centreline as the renderer and the ground truth see it.
-struct rope_centreline {
-  /// Centreline points in table metres (x, y on the table, z = height of the centre above the
-  /// table: `radius` where the rope lies on the table). For generated ropes, consecutive points
-  /// are exactly `spacing` apart in the table plane (arc-length parametrisation of the
-  /// projection, which is what K-data measures).
-  std::vector<Eigen::Vector3d> points;
-  /// Unit tangent of the projection at each point (empty if unknown).
-  std::vector<Eigen::Vector2d> tangents;
-  /// Rope radius in metres.
-  double radius = 0.004;
-  /// Planar distance between consecutive points (0 if not uniform).
-  double spacing = 0;
-  friend bool operator==(const rope_centreline&, const rope_centreline&) = default;
-};
 
 /// One crossing of a generated rope, straight from the construction.
 struct rope_crossing {

@@ -15,7 +15,7 @@
 
 #include "kpo/core/error.hpp"
 #include "kpo/sim/detail/random.hpp"
-#include "kpo/sim/rope_generator.hpp"
+#include "kpo/sim/rope_centreline.hpp"
 #include "kpo/vision/camera.hpp"
 #include "kpo/vision/frame.hpp"
 #include "kpo/vision/image.hpp"
