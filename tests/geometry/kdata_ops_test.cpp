@@ -209,3 +209,27 @@ TEST_CASE("validation names the offending point or segment", "[geometry][kdata][
   CHECK_THROWS_AS(kpo::validate_kdata(k), kpo::invalid_input);
   CHECK_NOTHROW(kpo::validate_kdata(k, {.position = 1e-3, .unit = 1e-6}));
 }
+
+TEST_CASE("valid_kdata checks once and carries the check", "[geometry][kdata][error]") {
+  const kpo::kdata good = kpo_test::curl(true);
+  const kpo::valid_kdata v = kpo::valid_kdata::from(good);
+  CHECK(v.get() == good);
+  const kpo::kdata& as_kdata = v;
+  CHECK(&as_kdata == &v.get());
+  CHECK(kpo::valid_kdata::from_parts(good.points, good.segments) == v);
+  // Reversal of a valid K-data is valid again (and the same as reversing the K-data).
+  const kpo::valid_kdata r = kpo::reversed(v);
+  CHECK(r.get() == kpo::reversed(good));
+  CHECK_NOTHROW(kpo::validate_kdata(r));
+  CHECK(kpo::reversed(r) == v);
+  // The factory throws the K-data error (an invalid_input) naming the offending part.
+  kpo::kdata bad = good;
+  bad.points[1].partner = 1;
+  CHECK_THROWS_AS(kpo::valid_kdata::from(bad), kpo::invalid_kdata);
+  CHECK_THROWS_AS(kpo::valid_kdata::from(bad), kpo::invalid_input);
+  CHECK_THROWS_WITH(kpo::valid_kdata::from(bad), Contains("K-data point 1"));
+  CHECK_THROWS_AS(kpo::validate_kdata(kpo::kdata{}), kpo::invalid_kdata);
+  // A query out of range is a bad argument, not bad K-data.
+  CHECK_THROWS_AS(kpo::segment(good, 9), kpo::invalid_input);
+  CHECK_THROWS_WITH(kpo::segment(good, 9), Contains("segment 9"));
+}

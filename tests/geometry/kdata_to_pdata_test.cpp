@@ -82,3 +82,14 @@ TEST_CASE("K-data → P-data rejects invalid K-data and parallel strands",
   par.segments[2].direction.front() = V(1, 0);
   CHECK_THROWS_WITH(kpo::kdata_to_pdata(par), Contains("points 1 and 2") && Contains("parallel"));
 }
+
+TEST_CASE("K-data to P-data of a valid_kdata equals that of the K-data",
+          "[geometry][kdata][example]") {
+  for (bool first_upper : {true, false}) {
+    const kpo::kdata k = kpo_test::curl(first_upper);
+    CHECK(kpo::kdata_to_pdata(kpo::valid_kdata::from(k)) == kpo::kdata_to_pdata(k));
+  }
+  kpo::kdata bad = kpo_test::curl(true);
+  bad.segments[0].direction[0] = Eigen::Vector2d(2, 0);
+  CHECK_THROWS_AS(kpo::kdata_to_pdata(bad), kpo::invalid_kdata);
+}

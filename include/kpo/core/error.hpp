@@ -23,6 +23,15 @@ class invalid_pdata : public invalid_input {
   using invalid_input::invalid_input;
 };
 
+/// K-data (the geometric state of a rope, docs/geometry.md) that breaks its invariants: a
+/// point of the wrong kind, a passage whose partner is not its partner's, a chain that does not
+/// start or end at its points, a direction that is not a unit vector, a non-finite coordinate.
+/// Names the point or segment.
+class invalid_kdata : public invalid_input {
+ public:
+  using invalid_input::invalid_input;
+};
+
 /// A movement primitive whose parameters do not fit the state it is applied to (segment out
 /// of range, no R3 triangle there, R3 sign rule broken), or a move text that does not parse.
 class invalid_move : public invalid_input {

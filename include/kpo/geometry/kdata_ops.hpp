@@ -10,6 +10,7 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "kpo/core/error.hpp"
@@ -58,14 +59,15 @@ inline const char* kind_word(point_kind k) noexcept {
 /// passage whose partner is it, of the opposite kind, at the same table position; terminals
 /// have partner 0; segment s's chain has ≥ 2 points, starts at point s−1 and ends at point s,
 /// and has one unit direction per chain point; every coordinate is finite.
-/// @throws invalid_input naming the first offending point or segment. Complexity: O(size).
+/// @throws invalid_kdata (an `invalid_input`) naming the first offending point or segment.
+/// Complexity: O(size).
 inline void validate_kdata(const kdata& k, const kdata_tolerance& tol = {}) {
   const std::size_t np = k.points.size();
   if (np < 2)
-    detail::raise<invalid_input>("K-data: " + std::to_string(np) +
+    detail::raise<invalid_kdata>("K-data: " + std::to_string(np) +
                                  " point(s), but a rope has at least its two terminals");
   if (k.segments.size() != np - 1)
-    detail::raise<invalid_input>("K-data: " + std::to_string(np) + " points but " +
+    detail::raise<invalid_kdata>("K-data: " + std::to_string(np) + " points but " +
                                  std::to_string(k.segments.size()) + " segments (expected " +
                                  std::to_string(np - 1) + ")");
   const int n = static_cast<int>(np) - 2;
@@ -75,36 +77,36 @@ inline void validate_kdata(const kdata& k, const kdata_tolerance& tol = {}) {
     const point_kind want = i == 0 ? point_kind::start : point_kind::end;
     if (i == 0 || i == n + 1) {
       if (p.kind != want)
-        detail::raise<invalid_input>(at + "kind is " + detail::kind_word(p.kind) + " but the " +
+        detail::raise<invalid_kdata>(at + "kind is " + detail::kind_word(p.kind) + " but the " +
                                      (i == 0 ? "first" : "last") + " point must be the " +
                                      detail::kind_word(want) + " terminal");
       if (p.partner != 0)
-        detail::raise<invalid_input>(at + "a terminal has partner " + std::to_string(p.partner) +
+        detail::raise<invalid_kdata>(at + "a terminal has partner " + std::to_string(p.partner) +
                                      " (expected 0)");
     } else if (p.kind != point_kind::upper && p.kind != point_kind::lower) {
-      detail::raise<invalid_input>(at + "kind is " + detail::kind_word(p.kind) + " but points 1.." +
+      detail::raise<invalid_kdata>(at + "kind is " + detail::kind_word(p.kind) + " but points 1.." +
                                    std::to_string(n) + " must be upper or lower passages");
     }
     if (!p.table.allFinite() || !p.pixel.allFinite())
-      detail::raise<invalid_input>(at + "non-finite table or pixel position");
+      detail::raise<invalid_kdata>(at + "non-finite table or pixel position");
   }
   for (int i = 1; i <= n; ++i) {
     const kpoint& p = k.points[static_cast<std::size_t>(i)];
     const std::string at = "K-data point " + std::to_string(i) + ": ";
     const int q = p.partner;
     if (q < 1 || q > n || q == i)
-      detail::raise<invalid_input>(at + "partner " + std::to_string(q) +
+      detail::raise<invalid_kdata>(at + "partner " + std::to_string(q) +
                                    " is not another passage in 1.." + std::to_string(n));
     const kpoint& o = k.points[static_cast<std::size_t>(q)];
     if (o.partner != i)
-      detail::raise<invalid_input>(at + "partner is " + std::to_string(q) + " but point " +
+      detail::raise<invalid_kdata>(at + "partner is " + std::to_string(q) + " but point " +
                                    std::to_string(q) + "'s partner is " +
                                    std::to_string(o.partner));
     if (o.kind == p.kind)
-      detail::raise<invalid_input>(at + "it and its partner " + std::to_string(q) + " are both " +
+      detail::raise<invalid_kdata>(at + "it and its partner " + std::to_string(q) + " are both " +
                                    detail::kind_word(p.kind));
     if ((o.table - p.table).norm() > tol.position)
-      detail::raise<invalid_input>(at + "table position " + detail::kfmt(p.table) +
+      detail::raise<invalid_kdata>(at + "table position " + detail::kfmt(p.table) +
                                    " differs from its partner " + std::to_string(q) + "'s " +
                                    detail::kfmt(o.table));
   }
@@ -112,28 +114,60 @@ inline void validate_kdata(const kdata& k, const kdata_tolerance& tol = {}) {
     const ksegment& g = k.segments[s - 1];
     const std::string at = "K-data segment " + std::to_string(s) + ": ";
     if (g.chain.size() < 2)
-      detail::raise<invalid_input>(at + "chain has " + std::to_string(g.chain.size()) +
+      detail::raise<invalid_kdata>(at + "chain has " + std::to_string(g.chain.size()) +
                                    " point(s), expected at least 2");
     if (g.direction.size() != g.chain.size())
-      detail::raise<invalid_input>(at + std::to_string(g.chain.size()) + " chain points but " +
+      detail::raise<invalid_kdata>(at + std::to_string(g.chain.size()) + " chain points but " +
                                    std::to_string(g.direction.size()) + " directions");
     for (std::size_t c = 0; c < g.chain.size(); ++c) {
       if (!g.chain[c].allFinite() || !g.direction[c].allFinite())
-        detail::raise<invalid_input>(at + "chain point " + std::to_string(c) + " is not finite");
+        detail::raise<invalid_kdata>(at + "chain point " + std::to_string(c) + " is not finite");
       if (std::abs(g.direction[c].norm() - 1.0) > tol.unit)
-        detail::raise<invalid_input>(at + "direction " + std::to_string(c) + " " +
+        detail::raise<invalid_kdata>(at + "direction " + std::to_string(c) + " " +
                                      detail::kfmt(g.direction[c]) + " is not a unit vector");
     }
     if ((g.chain.front() - k.points[s - 1].table).norm() > tol.position)
-      detail::raise<invalid_input>(at + "chain starts at " + detail::kfmt(g.chain.front()) +
+      detail::raise<invalid_kdata>(at + "chain starts at " + detail::kfmt(g.chain.front()) +
                                    " but point " + std::to_string(s - 1) + " is at " +
                                    detail::kfmt(k.points[s - 1].table));
     if ((g.chain.back() - k.points[s].table).norm() > tol.position)
-      detail::raise<invalid_input>(at + "chain ends at " + detail::kfmt(g.chain.back()) +
+      detail::raise<invalid_kdata>(at + "chain ends at " + detail::kfmt(g.chain.back()) +
                                    " but point " + std::to_string(s) + " is at " +
                                    detail::kfmt(k.points[s].table));
   }
 }
+
+/// K-data known to satisfy `validate_kdata`: the only way to make one is the factory, which
+/// checks once, so the functions that take a `valid_kdata` (`kdata_to_pdata`,
+/// `cross_object_parameters`, planning) do not check again. The K-data counterpart of
+/// `pdata::from_columns`; read it through `get()` (or the conversion to `const kdata&`).
+class valid_kdata {
+ public:
+  /// Validates `k` (`validate_kdata(k, tol)`) and keeps it.
+  /// @throws invalid_kdata naming the first offending point or segment. Complexity: O(size).
+  [[nodiscard]] static valid_kdata from(kdata k, const kdata_tolerance& tol = {}) {
+    validate_kdata(k, tol);
+    return valid_kdata(std::move(k));
+  }
+  /// `from(kdata{points, segments}, tol)`.
+  [[nodiscard]] static valid_kdata from_parts(std::vector<kpoint> points,
+                                              std::vector<ksegment> segments,
+                                              const kdata_tolerance& tol = {}) {
+    return from(kdata{std::move(points), std::move(segments)}, tol);
+  }
+
+  [[nodiscard]] const kdata& get() const& noexcept { return k_; }
+  operator const kdata&() const& noexcept { return k_; }  // NOLINT: a valid K-data is a K-data
+  /// The K-data itself, for a caller that wants to own (and may then change) it.
+  [[nodiscard]] kdata release() && noexcept { return std::move(k_); }
+
+  friend bool operator==(const valid_kdata&, const valid_kdata&) = default;
+
+ private:
+  explicit valid_kdata(kdata k) noexcept : k_(std::move(k)) {}
+  friend valid_kdata reversed(const valid_kdata& k);
+  kdata k_;
+};
 
 /// Segment s (1 ≤ s ≤ n+1) of a K-data: `k.segments[s-1]`.
 /// @throws invalid_input if s is out of range.
@@ -321,6 +355,13 @@ struct segment_projection {
     for (Eigen::Vector2d& d : g.direction) d = -d;
   }
   return r;
+}
+
+/// `reversed` of a valid K-data, valid again without a check: reversal renumbers the points
+/// and partners consistently, swaps the terminals, reverses the chains and negates the (unit)
+/// directions, so every invariant of `validate_kdata` carries over. Complexity: O(size).
+[[nodiscard]] inline valid_kdata reversed(const valid_kdata& k) {
+  return valid_kdata(reversed(k.get()));
 }
 
 }  // namespace kpo

@@ -27,15 +27,9 @@ namespace kpo {
   return z > 0 ? 1 : -1;
 }
 
-/// The P-data of a K-data (SPEC §6): passage p (1 ≤ p ≤ n) of the P-data is K-data point p;
-/// σ(p) is its `partner` (which `validate_kdata` checks against the table positions: both
-/// passages of a crossing lie at the same point), the vertical position is its kind, and the
-/// crossing's sign is `crossing_sign` of the rope directions at the upper and lower passage
-/// (`passage_direction`: mean of the direction chains on both sides of the point).
-/// @throws invalid_input from `validate_kdata`, or naming the two points of a crossing whose
-/// strands are parallel there (no sign). Complexity: O(size).
-[[nodiscard]] inline pdata kdata_to_pdata(const kdata& k, const kdata_tolerance& tol = {}) {
-  validate_kdata(k, tol);
+namespace detail {
+// The P-data of a K-data that satisfies `validate_kdata` (see `kdata_to_pdata`).
+[[nodiscard]] inline pdata kdata_to_pdata_of_valid(const kdata& k) {
   const int n = passage_count(k);
   std::vector<int> sigma(static_cast<std::size_t>(n)), attr(static_cast<std::size_t>(n));
   for (int p = 1; p <= n; ++p) {
@@ -52,6 +46,25 @@ namespace kpo {
     attr[static_cast<std::size_t>(p - 1)] = attr_code(upper ? level::upper : level::lower, s);
   }
   return pdata::from_columns(sigma, attr);
+}
+}  // namespace detail
+
+/// The P-data of a K-data (SPEC §6): passage p (1 ≤ p ≤ n) of the P-data is K-data point p;
+/// σ(p) is its `partner` (which `validate_kdata` checks against the table positions: both
+/// passages of a crossing lie at the same point), the vertical position is its kind, and the
+/// crossing's sign is `crossing_sign` of the rope directions at the upper and lower passage
+/// (`passage_direction`: mean of the direction chains on both sides of the point).
+/// @throws invalid_kdata from `validate_kdata`, or invalid_input naming the two points of a
+/// crossing whose strands are parallel there (no sign). Complexity: O(size).
+[[nodiscard]] inline pdata kdata_to_pdata(const kdata& k, const kdata_tolerance& tol = {}) {
+  validate_kdata(k, tol);
+  return detail::kdata_to_pdata_of_valid(k);
+}
+
+/// `kdata_to_pdata` of K-data already validated (no second check).
+/// @throws invalid_input naming the two points of a crossing whose strands are parallel there.
+[[nodiscard]] inline pdata kdata_to_pdata(const valid_kdata& k) {
+  return detail::kdata_to_pdata_of_valid(k.get());
 }
 
 }  // namespace kpo

@@ -92,17 +92,16 @@ struct object_parameter_options {
 /// strands are measured at the crossing in `after` (see `object_parameter_options`); `length`
 /// is the new terminal segment's arc length over the rope's length in `after`.
 ///
-/// Preconditions: both K-data are well formed (points 0..n+1 and segments 1..n+1 with chains).
-/// Complexity: O(total chain length).
-/// @throws invalid_input if either K-data breaks SPEC §6 (`validate_kdata`), if `after` does not
-/// have two passages more than `before`, if
+/// Both K-data are validated already (`valid_kdata`); the overload on plain `kdata` validates
+/// them first. Complexity: O(total chain length).
+/// @throws invalid_input if `after` does not have two passages more than `before`, if
 /// `segment` is not in 1..n+1 of `before`, or if the terminal's passage in `after` is not paired
 /// as such a Cross move pairs it; the message names the passage.
 [[nodiscard]] inline cross_parameters cross_object_parameters(
-    const kdata& before, const kdata& after, rope_terminal t, int segment,
+    const valid_kdata& before_k, const valid_kdata& after_k, rope_terminal t, int segment,
     const object_parameter_options& options = {}) {
-  validate_kdata(before);
-  validate_kdata(after);
+  const kdata& before = before_k.get();
+  const kdata& after = after_k.get();
   const detail::rope_curve ra(after);
   const int n0 = static_cast<int>(before.points.size()) - 2;
   const int n1 = static_cast<int>(after.points.size()) - 2;
@@ -146,6 +145,16 @@ struct object_parameter_options {
   const double tail = start ? ra.point_arc(1) : ra.length() - ra.point_arc(n1);
   c.length = ra.length() > 0 ? tail / ra.length() : 0.0;
   return c;
+}
+
+/// `cross_object_parameters` of K-data not validated yet: validates both once.
+/// @throws invalid_kdata if either breaks the K-data invariants (`validate_kdata`), or as the
+/// overload on `valid_kdata`.
+[[nodiscard]] inline cross_parameters cross_object_parameters(
+    const kdata& before, const kdata& after, rope_terminal t, int segment,
+    const object_parameter_options& options = {}) {
+  return cross_object_parameters(valid_kdata::from(before), valid_kdata::from(after), t, segment,
+                                 options);
 }
 
 }  // namespace kpo

@@ -43,9 +43,11 @@ namespace detail {
 // the previous start and end tips, keep the one whose best-matching end is closest — in a
 // single movement primitive one terminal stays put (or slides along its own path), so it
 // finds its old place even when the other terminal moved far.
-inline kdata track_orientation(kdata k, const Eigen::Vector2d& prev_start,
-                               const Eigen::Vector2d& prev_end) {
-  const Eigen::Vector2d a = k.points.front().table, b = k.points.back().table;
+template <class K>
+[[nodiscard]] K track_orientation(K k, const Eigen::Vector2d& prev_start,
+                                  const Eigen::Vector2d& prev_end) {
+  const kdata& g = k;
+  const Eigen::Vector2d a = g.points.front().table, b = g.points.back().table;
   const double keep = std::min((a - prev_start).norm(), (b - prev_end).norm());
   const double swap = std::min((b - prev_start).norm(), (a - prev_end).norm());
   return swap < keep ? reversed(k) : k;
@@ -88,25 +90,30 @@ inline std::optional<std::pair<rope_terminal, int>> choose_cross(
 /// - the first step no primitive explains ends the plan and is reported with both states;
 /// - the plan's knot is the last state's over-closure knot.
 /// Complexity: O(total K-data size) plus the invariants of the last state.
-/// @throws invalid_input naming the frame if a K-data is malformed (`validate_kdata`).
+/// @throws invalid_kdata naming the frame if a K-data is malformed (`validate_kdata`).
 [[nodiscard]] inline planning_result plan_from_kdata(std::span<const kdata> frames,
                                                      const planning_options& options = {}) {
   planning_result out;
   plan& pl = out.plan;
+  // Each frame's K-data is validated once, here; the states' K-data stay `valid_kdata` until
+  // the parameters are measured, so neither `kdata_to_pdata` nor `cross_object_parameters`
+  // checks them again.
+  std::vector<valid_kdata> state_k;
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const int fi = static_cast<int>(f);
-    kdata k = frames[f];
+    std::optional<valid_kdata> checked;
     try {
-      validate_kdata(k);
-    } catch (const invalid_input& e) {
-      detail::raise<invalid_input>("frame " + std::to_string(f) + ": " + e.what());
+      checked = valid_kdata::from(frames[f]);
+    } catch (const invalid_kdata& e) {
+      detail::raise<invalid_kdata>("frame " + std::to_string(f) + ": " + e.what());
     }
-    if (!pl.states.empty())
-      k = detail::track_orientation(std::move(k), pl.states.back().k.points.front().table,
-                                    pl.states.back().k.points.back().table);
+    valid_kdata k = std::move(*checked);
+    if (!state_k.empty())
+      k = detail::track_orientation(std::move(k), state_k.back().get().points.front().table,
+                                    state_k.back().get().points.back().table);
     pdata p = kdata_to_pdata(k);
     if (!pl.states.empty() && p == pl.states.back().p) {
-      pl.states.back().k = std::move(k);
+      state_k.back() = std::move(k);
       pl.states.back().frame = fi;
       continue;
     }
@@ -119,22 +126,25 @@ inline std::optional<std::pair<rope_terminal, int>> choose_cross(
         u.frame_after = fi;
         u.before = pl.states.back().p;
         u.after = std::move(p);
-        u.k_before = pl.states.back().k;
-        u.k_after = std::move(k);
+        u.k_before = state_k.back().get();
+        u.k_after = std::move(k).release();
         out.unexplained = std::move(u);
         break;
       }
       pl.steps.push_back(plan_step{std::move(moves), std::nullopt});
     }
-    pl.states.push_back(plan_state{std::move(k), std::move(p), fi});
+    pl.states.push_back(plan_state{kdata{}, std::move(p), fi});
+    state_k.push_back(std::move(k));
   }
   for (std::size_t i = 0; i < pl.steps.size(); ++i) {
     plan_step& st = pl.steps[i];
-    const kdata& kb = pl.states[i].k;
-    const kdata& ka = pl.states[i + 1].k;
+    const valid_kdata& kb = state_k[i];
+    const valid_kdata& ka = state_k[i + 1];
     if (const auto c = detail::choose_cross(st.moves, kb, ka))
       st.cross = cross_object_parameters(kb, ka, c->first, c->second, options.parameters);
   }
+  for (std::size_t i = 0; i < pl.states.size(); ++i)
+    pl.states[i].k = std::move(state_k[i]).release();
   if (!pl.states.empty()) pl.knot = over_closure_knot(pl.states.back().p);
   return out;
 }

@@ -9,12 +9,13 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
-#include <random>
 #include <string>
 
 #include "kpo/core/error.hpp"
+#include "kpo/core/random.hpp"
 #include "kpo/robot/concepts.hpp"
 #include "kpo/robot/ik_result.hpp"
 
@@ -30,7 +31,7 @@ struct dls_options {
   double null_space_gain = 0.05;  ///< joint-limit avoidance step, in units of the range
   double max_step = 0.4;          ///< largest joint change per iteration [rad]
   int restarts = 10;              ///< further attempts from random in-limit configurations
-  unsigned random_seed = 0;       ///< seed of those configurations (deterministic)
+  std::uint64_t random_seed = 0;  ///< seed of those configurations (a `kpo::random_seed`)
 };
 
 namespace detail {
@@ -91,7 +92,7 @@ template <ForwardKinematics K>
   ik_result<vec> best;
   best.q = seed;
   double best_err = std::numeric_limits<double>::infinity();
-  std::mt19937 rng(opt.random_seed);
+  random_engine rng(opt.random_seed);
   using jac_t = Eigen::Matrix<double, 6, vec::RowsAtCompileTime>;
   jac_t jac;
   int total = 0;
@@ -102,7 +103,7 @@ template <ForwardKinematics K>
       for (int i = 0; i < n; ++i) {
         const double a = std::isfinite(lo(i)) ? lo(i) : -std::numbers::pi;
         const double b = std::isfinite(hi(i)) ? hi(i) : std::numbers::pi;
-        q(i) = std::uniform_real_distribution<double>(a, b)(rng);
+        q(i) = rng.uniform(a, b);
       }
     q = q.cwiseMax(lo).cwiseMin(hi);
     Eigen::Isometry3d t = detail::forward_with_jacobian(k, q, jac);

@@ -11,11 +11,11 @@
 #include <cstdint>
 #include <numbers>
 #include <optional>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "kpo/core/error.hpp"
+#include "kpo/core/random.hpp"
 #include "kpo/geometry/centreline.hpp"
 #include "kpo/geometry/kdata.hpp"
 #include "kpo/geometry/kdata_to_pdata.hpp"
@@ -129,7 +129,7 @@ class demonstration_builder {
   /// @throws invalid_input if the path leaves the table, crosses itself, bends too tightly or
   /// comes too close to itself for the vision pipeline.
   demonstration_builder(const std::vector<Eigen::Vector2d>& path,
-                        const demonstration_options& options, std::uint32_t seed)
+                        const demonstration_options& options, random_seed seed)
       : opt_(options), lim_(limits_of(options)), rng_(seed) {
     if (path.size() < 2)
       detail::raise<invalid_input>("demonstration: the initial path needs at least 2 points");
@@ -146,11 +146,11 @@ class demonstration_builder {
   /// A builder starting from a random smooth rope of `options.rope_length` with no crossing,
   /// or nothing if none fits the table.
   [[nodiscard]] static std::optional<demonstration_builder> random_start(
-      const demonstration_options& options, std::uint32_t seed) {
-    std::mt19937 rng(seed);
+      const demonstration_options& options, random_seed seed) {
+    random_engine rng(seed);
     const auto l = detail::demo::random_rope(options.rope_length, limits_of(options), rng, 200);
     if (!l) return std::nullopt;
-    return demonstration_builder(l->path.points(), options, static_cast<std::uint32_t>(rng()));
+    return demonstration_builder(l->path.points(), options, rng.bits());
   }
 
   /// The demonstration so far.
@@ -286,7 +286,7 @@ class demonstration_builder {
   }
 
   /// The random engine of the shape draws (for callers choosing random steps).
-  [[nodiscard]] std::mt19937& rng() noexcept { return rng_; }
+  [[nodiscard]] random_engine& rng() noexcept { return rng_; }
 
   /// The layout limits derived from the options.
   [[nodiscard]] static detail::demo::layout_limits limits_of(const demonstration_options& o) {
@@ -401,23 +401,24 @@ class demonstration_builder {
 
   demonstration_options opt_;
   detail::demo::layout_limits lim_;
-  std::mt19937 rng_;
+  random_engine rng_;
   detail::demo::rope_layout layout_;
   demonstration demo_;
 };
 
 /// A random demonstration of `steps` topological steps (Cross moves of a terminal drawn by
 /// `pick_terminal`, R1 and R2 steps, weighted as the options say), with idle frames sprinkled
-/// in. Deterministic in `seed`. When the rope runs out of room before `steps` steps, it starts
+/// in. Deterministic in `seed` with every standard library and compiler (`random_engine`, no
+/// standard distributions). When the rope runs out of room before `steps` steps, it starts
 /// again from another random rope.
 /// @throws invalid_input if `steps` < 0, or no demonstration was found in 200 restarts.
 [[nodiscard]] inline demonstration random_demonstration(int steps,
                                                         const demonstration_options& options,
-                                                        std::uint32_t seed) {
+                                                        random_seed seed) {
   if (steps < 0) detail::raise<invalid_input>("random_demonstration: negative step count");
-  std::mt19937 outer(seed);
+  random_engine outer(seed);
   for (int restart = 0; restart < 200; ++restart) {
-    auto b = demonstration_builder::random_start(options, static_cast<std::uint32_t>(outer()));
+    auto b = demonstration_builder::random_start(options, outer.bits());
     if (!b) continue;
     int done = 0;
     const double total = options.cross_weight + options.r1_weight + options.r2_weight;

@@ -22,7 +22,7 @@
 #include "kpo/geometry/kdata.hpp"
 #include "kpo/geometry/kdata_ops.hpp"
 #include "kpo/geometry/kdata_to_pdata.hpp"
-#include "kpo/sim/detail/random.hpp"
+#include "kpo/core/random.hpp"
 #include "kpo/sim/rope_centreline.hpp"
 #include "kpo/topology/pdata.hpp"
 #include "kpo/vision/camera.hpp"
@@ -171,7 +171,7 @@ class point_grid {
 // away. Returns false if the attempt has to be abandoned.
 class rope_walk {
  public:
-  rope_walk(const rope_generator_config& cfg, const region& reg, rng& r)
+  rope_walk(const rope_generator_config& cfg, const region& reg, random_engine& r)
       : cfg_(cfg),
         reg_(reg),
         rng_(r),
@@ -241,8 +241,10 @@ class rope_walk {
     // start well inside, so that the first bend fits
     Eigen::Vector2d p0;
     for (int tries = 0;; ++tries) {
-      p0 = Eigen::Vector2d(rng_.uniform(reg_.lo.x(), reg_.hi.x()),
-                           rng_.uniform(reg_.lo.y(), reg_.hi.y()));
+      // Two draws in a fixed order (function arguments have none): y, then x.
+      const double y = rng_.uniform(reg_.lo.y(), reg_.hi.y());
+      const double x = rng_.uniform(reg_.lo.x(), reg_.hi.x());
+      p0 = Eigen::Vector2d(x, y);
       if (reg_.inside(p0, std::min(2 * bend_, 0.25 * min_side_)) || tries > 1000) break;
     }
     p_.push_back(p0);
@@ -460,7 +462,7 @@ class rope_walk {
 
   const rope_generator_config& cfg_;
   const region& reg_;
-  rng& rng_;
+  random_engine& rng_;
   double w_, step_, clear_, end_clear_, sep_, end_sep_, bend_, kmax_, ramp_, local_, local_end_,
       query_;
   double min_side_ = 0, max_len_ = 0;
@@ -530,8 +532,8 @@ inline void validate(const rope_generator_config& c) {
 /// lower strand's footprint and comes down to z = r over `lift_ramp` (a C¹ bump); elsewhere
 /// z = r. The ends keep `end_clearance` from every other strand.
 ///
-/// Reproducible: the same seed and config give the same rope (own mappings of
-/// std::mt19937_64 bits, no std distributions).
+/// Reproducible: the same seed and config give the same rope with every standard library
+/// (`random_engine` seeded with `splitmix64(seed)`, core/random.hpp).
 /// @throws invalid_input for a bad config or image size. Complexity: O(L/r) per attempt.
 [[nodiscard]] inline std::optional<generated_rope> try_generate_rope(
     const camera& cam, int width, int height, const rope_generator_config& cfg,
@@ -548,7 +550,7 @@ inline void validate(const rope_generator_config& c) {
     detail::raise<invalid_input>("generate_rope: a rope of radius " + std::to_string(r_px) +
                                  " px does not fit in a " + std::to_string(width) + "x" +
                                  std::to_string(height) + " image");
-  rng random(seed);
+  random_engine random(splitmix64(seed));  // the seed spread by splitmix64
   rope_walk walk(cfg, reg, random);
   generated_rope out;
   rope_centreline& c = out.centreline;

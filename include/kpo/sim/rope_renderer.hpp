@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "kpo/core/error.hpp"
-#include "kpo/sim/detail/random.hpp"
+#include "kpo/core/random.hpp"
 #include "kpo/sim/rope_centreline.hpp"
 #include "kpo/vision/camera.hpp"
 #include "kpo/vision/frame.hpp"
@@ -165,11 +165,11 @@ class rope_renderer {
   void make_texture() {
     tex_.assign(pixels(), 1.0f);
     if (cfg_.table_texture == 0) return;
-    const std::uint64_t seed = detail::synth::splitmix64(cfg_.texture_seed);
+    const std::uint64_t seed = splitmix64(cfg_.texture_seed);
     const auto lattice = [seed](std::int64_t ix, std::int64_t iy, std::uint64_t octave) {
       std::uint64_t h = seed ^ (static_cast<std::uint64_t>(ix) * 0x9e3779b97f4a7c15ull);
-      h = detail::synth::splitmix64(h ^ (static_cast<std::uint64_t>(iy) * 0xc2b2ae3d27d4eb4full));
-      return detail::synth::unit_double(detail::synth::splitmix64(h + octave));
+      h = splitmix64(h ^ (static_cast<std::uint64_t>(iy) * 0xc2b2ae3d27d4eb4full));
+      return unit_double(splitmix64(h + octave));
     };
     const auto octave = [&](double x, double y, double scale, std::uint64_t o) {
       const double fx = x / scale, fy = y / scale;
@@ -249,10 +249,10 @@ class rope_renderer {
     if (!shaped(out.rope_mask, 1)) out.rope_mask = image_u8(w, h, 1);
     if (!shaped(out.hole_mask, 1)) out.hole_mask = image_u8(w, h, 1);
     std::fill(out.hole_mask.data(), out.hole_mask.data() + pixels(), std::uint8_t{0});
-    detail::synth::fast_stream noise(detail::synth::splitmix64(noise_seed) ^ 0x5851f42d4c957f2dull);
+    fast_random_stream noise(splitmix64(noise_seed) ^ 0x5851f42d4c957f2dull);
     const double sr = cfg_.rgb_noise, sh = cfg_.height_noise;
     const bool noisy = sr > 0 || sh > 0;
-    const float* table_n = detail::synth::normal_table();
+    const float* table_n = normal_table();
     const double inv_hs = 1.0 / cam_.height_scale();
     const std::array<double, 3> table{cfg_.table_rgb[0] * table_shade_,
                                       cfg_.table_rgb[1] * table_shade_,
@@ -294,7 +294,7 @@ class rope_renderer {
 
   void add_holes(const rope_centreline& rope, std::uint64_t noise_seed, rendered_frame& out) const {
     if (cfg_.holes == 0) return;
-    detail::synth::rng rng(noise_seed ^ 0x2545f4914f6cdd1dull);
+    random_engine rng(splitmix64(noise_seed ^ 0x2545f4914f6cdd1dull));
     const int w = cfg_.width, h = cfg_.height;
     for (int b = 0; b < cfg_.holes; ++b) {
       Eigen::Vector2d c;
@@ -302,7 +302,9 @@ class rope_renderer {
         const int i = rng.integer(0, static_cast<int>(rope.points.size()) - 1);
         c = cam_.to_pixel(rope.points[static_cast<std::size_t>(i)].head<2>());
       } else {
-        c = Eigen::Vector2d(rng.uniform(0, w), rng.uniform(0, h));
+        // Two draws in a fixed order (function arguments have none): v, then u.
+        const double v = rng.uniform(0, h);
+        c = Eigen::Vector2d(rng.uniform(0, w), v);
       }
       const double ra = rng.uniform(cfg_.hole_radius_min_px, cfg_.hole_radius_max_px);
       const double rb = rng.uniform(cfg_.hole_radius_min_px, cfg_.hole_radius_max_px);

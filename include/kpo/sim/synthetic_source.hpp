@@ -9,7 +9,7 @@
 #include <string>
 
 #include "kpo/core/error.hpp"
-#include "kpo/sim/detail/random.hpp"
+#include "kpo/core/random.hpp"
 #include "kpo/sim/rope_generator.hpp"
 #include "kpo/sim/rope_renderer.hpp"
 #include "kpo/vision/camera.hpp"
@@ -53,8 +53,8 @@ class synthetic_source {
   std::optional<frame_type> next() {
     if (index_ >= cfg_.frames) return std::nullopt;
     const std::uint64_t base =
-        detail::synth::splitmix64(cfg_.seed ^ (0x632be59bd9b4e019ull * (index_ + 1)));
-    detail::synth::rng pick(base);
+        splitmix64(cfg_.seed ^ (0x632be59bd9b4e019ull * (index_ + 1)));
+    random_engine pick(splitmix64(base));
     rope_generator_config rc = cfg_.rope;
     rc.crossings = pick.integer(cfg_.min_crossings, cfg_.max_crossings);
     truth_ = generate_rope(cam_, cfg_.render.width, cfg_.render.height, rc, pick.bits());

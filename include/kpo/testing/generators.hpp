@@ -9,12 +9,12 @@
 #include <limits>
 #include <numeric>
 #include <optional>
-#include <random>
 #include <variant>
 #include <vector>
 
 #include "kpo/core/assert.hpp"
 #include "kpo/core/error.hpp"
+#include "kpo/core/random.hpp"
 #include "kpo/topology/legal_moves.hpp"
 #include "kpo/topology/moves.hpp"
 #include "kpo/topology/pdata.hpp"
@@ -23,23 +23,15 @@
 /// Test-support tools: random states and move sequences, reproducible from a seed.
 namespace kpo::testing {
 
-/// The random engine of the generators (fixed algorithm, so a seed means the same sequence on
-/// every platform). The draws use only `engine()` and explicit modular reduction, never the
+/// The random engine of the generators: `kpo::random_engine` (std::mt19937_64 seeded with the
+/// seed, core/random.hpp), so a seed means the same sequence on every platform and standard
+/// library. The draws use only its bits (`operator()`, `index`), never the
 /// implementation-defined standard distributions.
-using engine = std::mt19937_64;
+using engine = kpo::random_engine;
 
 namespace detail {
 /// A uniform integer in [0, n) (n ≥ 1), by rejection (no modulo bias, platform-independent).
-[[nodiscard]] inline std::size_t uniform_index(engine& rng, std::size_t n) {
-  KPO_ASSERT(n >= 1, "non-empty range");
-  const std::uint64_t range = static_cast<std::uint64_t>(n);
-  const std::uint64_t limit =
-      std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % range;
-  std::uint64_t x = 0;
-  do x = rng();
-  while (x >= limit);
-  return static_cast<std::size_t>(x % range);
-}
+[[nodiscard]] inline std::size_t uniform_index(engine& rng, std::size_t n) { return rng.index(n); }
 }  // namespace detail
 
 /// One random Cross move that keeps `state` realisable: a terminal (start or end, 1/2 each)

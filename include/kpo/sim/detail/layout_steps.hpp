@@ -9,16 +9,16 @@
 #include <cmath>
 #include <numbers>
 #include <optional>
-#include <random>
 #include <vector>
 
+#include "kpo/core/random.hpp"
 #include "kpo/sim/detail/rope_layout.hpp"
 
 namespace kpo::detail::demo {
 
-/// A uniform real in [lo, hi).
-[[nodiscard]] inline double uniform(std::mt19937& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
+/// A uniform real in [lo, hi) (`random_engine::uniform`).
+[[nodiscard]] inline double uniform(random_engine& rng, double lo, double hi) {
+  return rng.uniform(lo, hi);
 }
 
 /// Makes the polyline `pts` exactly `len` long by moving its last point along its last piece
@@ -153,12 +153,12 @@ struct route_shape {
 };
 
 /// A random route shape.
-[[nodiscard]] inline route_shape random_shape(double len, std::mt19937& rng) {
+[[nodiscard]] inline route_shape random_shape(double len, random_engine& rng) {
   route_shape s;
   s.w1 = uniform(rng, 0.35, 1.0);
   s.w2 = uniform(rng, 0.35, 1.0);
   s.bend = uniform(rng, -1.0, 1.0) * 10.0 / len;
-  s.via = std::uniform_int_distribution<int>(-1, 1)(rng);
+  s.via = rng.integer(-1, 1);
   return s;
 }
 
@@ -253,7 +253,7 @@ struct route_target {
 [[nodiscard]] inline std::optional<layout_step> cross_end(const rope_layout& l0,
                                                           const cross_request& q,
                                                           const layout_limits& lim,
-                                                          std::mt19937& rng, int tries) {
+                                                          random_engine& rng, int tries) {
   const std::vector<double> b = l0.breakpoints();
   if (q.segment < 1 || q.segment > l0.passages() + 1) return std::nullopt;
   const auto s = static_cast<std::size_t>(q.segment);
@@ -282,7 +282,7 @@ struct route_target {
   }
   if (pivots.empty()) return std::nullopt;
   for (int attempt = 0; attempt < tries; ++attempt) {
-    const double ap = pivots[std::uniform_int_distribution<std::size_t>(0, pivots.size() - 1)(rng)];
+    const double ap = pivots[rng.index(pivots.size())];
     if (auto r = route_end(l0, ax, q.argument, q.over, tail, ap, random_shape(len, rng), lim))
       return r;
   }
@@ -297,7 +297,7 @@ struct route_target {
 /// part, not most of the rope) and both terminal segments keep `reserve` of rope. `tries`
 /// draws.
 [[nodiscard]] inline std::optional<layout_step> random_cross_end(
-    const rope_layout& l0, const layout_limits& lim, std::mt19937& rng, int tries,
+    const rope_layout& l0, const layout_limits& lim, random_engine& rng, int tries,
     double min_length, double max_length, double reserve) {
   const double len = l0.path.length();
   const std::vector<double> b = l0.breakpoints();
@@ -325,9 +325,8 @@ struct route_target {
     }
   }
   if (pairs.empty()) return std::nullopt;
-  std::discrete_distribution<std::size_t> pick(weight.begin(), weight.end());
   for (int attempt = 0; attempt < tries; ++attempt) {
-    const auto [ax, ap] = pairs[pick(rng)];
+    const auto [ax, ap] = pairs[rng.weighted_index(weight)];
     const Eigen::Vector2d p = l0.path.at(ap);
     const Eigen::Vector2d x = l0.path.at(ax);
     const Eigen::Vector2d d = l0.path.tangent(ax, 2 * lim.radius);
@@ -343,7 +342,7 @@ struct route_target {
     // Long tails (low stretch) more often than short ones: rope for later steps.
     const double tail =
         rope - (s_lo + (s_hi - s_lo) * std::pow(uniform(rng, 0.0, 1.0), 2.0)) * chord;
-    const bool over = std::uniform_int_distribution<int>(0, 1)(rng) == 1;
+    const bool over = rng.integer(0, 1) == 1;
     auto r = route_end(l0, ax, argument, over, tail, ap, random_shape(len, rng), lim);
     if (r && keeps_reserve(r->after, reserve)) return r;
   }
@@ -531,7 +530,7 @@ struct curl_request {
 /// cross at an angle 2θ below the loop. `tries` random shapes.
 [[nodiscard]] inline std::optional<layout_step> curl_at(const rope_layout& l0, double ac, int side,
                                                         bool first_upper, const layout_limits& lim,
-                                                        std::mt19937& rng, int tries) {
+                                                        random_engine& rng, int tries) {
   const double r = lim.radius;
   const double pi = std::numbers::pi;
   for (int attempt = 0; attempt < tries; ++attempt) {
@@ -571,7 +570,7 @@ struct curl_request {
 [[nodiscard]] inline std::optional<layout_step> curl_end(const rope_layout& l0,
                                                          const curl_request& q,
                                                          const layout_limits& lim,
-                                                         std::mt19937& rng, int tries) {
+                                                         random_engine& rng, int tries) {
   const std::vector<double> b = l0.breakpoints();
   if (q.segment < 1 || q.segment > l0.passages() + 1) return std::nullopt;
   const auto s = static_cast<std::size_t>(q.segment);
@@ -583,14 +582,14 @@ struct curl_request {
 /// terminal segments `reserve` of rope.
 [[nodiscard]] inline std::optional<layout_step> random_curl_end(const rope_layout& l0,
                                                                 const layout_limits& lim,
-                                                                std::mt19937& rng, int tries,
+                                                                random_engine& rng, int tries,
                                                                 double reserve) {
   const auto cand = free_arcs(l0, 2.5 * lim.separation, 4 * lim.spacing);
   if (cand.empty()) return std::nullopt;
   for (int attempt = 0; attempt < tries; ++attempt) {
-    const double ac = cand[std::uniform_int_distribution<std::size_t>(0, cand.size() - 1)(rng)];
-    const int side = std::uniform_int_distribution<int>(0, 1)(rng) ? 1 : -1;
-    const bool first_upper = std::uniform_int_distribution<int>(0, 1)(rng) == 1;
+    const double ac = cand[rng.index(cand.size())];
+    const int side = rng.integer(0, 1) ? 1 : -1;
+    const bool first_upper = rng.integer(0, 1) == 1;
     auto r = curl_at(l0, ac, side, first_upper, lim, rng, 1);
     if (r && keeps_reserve(r->after, reserve)) return r;
   }
@@ -648,7 +647,7 @@ struct strand_hit {
 [[nodiscard]] inline std::optional<layout_step> tongue_at(const rope_layout& l0, double at,
                                                           int side, bool tongue_over,
                                                           const layout_limits& lim,
-                                                          std::mt19937& rng, int tries) {
+                                                          random_engine& rng, int tries) {
   const auto hit = nearest_strand(l0, at, side, 1.6 * lim.clearance, 6.0 * lim.clearance, lim);
   if (!hit) return std::nullopt;
   const polyline2& path = l0.path;
@@ -694,7 +693,7 @@ struct strand_hit {
 [[nodiscard]] inline std::optional<layout_step> tongue_end(const rope_layout& l0,
                                                            const tongue_request& q,
                                                            const layout_limits& lim,
-                                                           std::mt19937& rng, int tries) {
+                                                           random_engine& rng, int tries) {
   const std::vector<double> b = l0.breakpoints();
   if (q.segment < 1 || q.segment > l0.passages() + 1) return std::nullopt;
   const auto s = static_cast<std::size_t>(q.segment);
@@ -706,7 +705,7 @@ struct strand_hit {
 /// both terminal segments `reserve` of rope.
 [[nodiscard]] inline std::optional<layout_step> random_tongue_end(const rope_layout& l0,
                                                                   const layout_limits& lim,
-                                                                  std::mt19937& rng, int tries,
+                                                                  random_engine& rng, int tries,
                                                                   double reserve) {
   std::vector<std::pair<double, int>> spots;
   for (double a : free_arcs(l0, 2.5 * lim.separation, 4 * lim.spacing))
@@ -716,8 +715,8 @@ struct strand_hit {
   if (spots.empty()) return std::nullopt;
   for (int attempt = 0; attempt < tries; ++attempt) {
     const auto [at, side] =
-        spots[std::uniform_int_distribution<std::size_t>(0, spots.size() - 1)(rng)];
-    const bool over = std::uniform_int_distribution<int>(0, 1)(rng) == 1;
+        spots[rng.index(spots.size())];
+    const bool over = rng.integer(0, 1) == 1;
     auto r = tongue_at(l0, at, side, over, lim, rng, 1);
     if (r && keeps_reserve(r->after, reserve)) return r;
   }
@@ -729,7 +728,7 @@ struct strand_hit {
 /// length.
 [[nodiscard]] inline std::optional<layout_step> wiggle_end(const rope_layout& l0,
                                                            const layout_limits& lim,
-                                                           std::mt19937& rng, int tries) {
+                                                           random_engine& rng, int tries) {
   const std::vector<double> b = l0.breakpoints();
   const double len = l0.path.length();
   const double lo = b[static_cast<std::size_t>(l0.passages())] + lim.separation;
@@ -771,29 +770,29 @@ struct strand_hit {
 /// random heading, centred on the table with a random offset,
 /// kept if it fits in 85% of the table and passes `check_layout`.
 [[nodiscard]] inline std::optional<rope_layout> random_rope(double length, const layout_limits& lim,
-                                                            std::mt19937& rng, int tries) {
+                                                            random_engine& rng, int tries) {
   const Eigen::Vector2d mid = 0.5 * (lim.table_min + lim.table_max);
   const Eigen::Vector2d ext = lim.table_max - lim.table_min;
   const double pi = std::numbers::pi;
   for (int attempt = 0; attempt < tries; ++attempt) {
     const double heading = uniform(rng, -pi, pi);
     std::vector<std::pair<double, double>> pieces;
-    if (std::uniform_int_distribution<int>(0, 3)(rng) == 0) {
+    if (rng.integer(0, 3) == 0) {
       // A hairpin: two legs side by side (a neighbouring strand for R2 tongues).
       const double rho = uniform(rng, 2.0, 3.0) * lim.clearance;
-      const double turn = (std::uniform_int_distribution<int>(0, 1)(rng) ? 1.0 : -1.0) * pi;
+      const double turn = (rng.integer(0, 1) ? 1.0 : -1.0) * pi;
       const double legs = length - pi * rho;
       const double l1 = legs * uniform(rng, 0.35, 0.65);
       pieces = {{l1, uniform(rng, -0.5, 0.5) / length},
                 {pi * rho, turn / (pi * rho)},
                 {legs - l1, uniform(rng, -0.5, 0.5) / length}};
     } else {
-      const int k = std::uniform_int_distribution<int>(2, 4)(rng);
+      const int k = rng.integer(2, 4);
       std::vector<double> w(static_cast<std::size_t>(k));
       double sw = 0;
       for (double& x : w) sw += (x = uniform(rng, 0.5, 1.5));
       const double total = uniform(rng, 60.0, 250.0) * pi / 180.0;
-      const bool s_shape = std::uniform_int_distribution<int>(0, 3)(rng) == 0;
+      const bool s_shape = rng.integer(0, 3) == 0;
       for (int i = 0; i < k; ++i) {
         const double l = length * w[static_cast<std::size_t>(i)] / sw;
         const double turn = total * uniform(rng, 0.3, 1.7) / k * (s_shape && i % 2 ? -1 : 1);
@@ -806,8 +805,9 @@ struct strand_hit {
     for (const auto& x : pts) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
     if (((hi - lo).array() > 0.85 * ext.array() - 2 * lim.margin).any()) continue;
     const Eigen::Vector2d slack = 0.5 * (ext - (hi - lo)) - Eigen::Vector2d::Constant(lim.margin);
-    const Eigen::Vector2d jitter(uniform(rng, -0.5, 0.5) * slack.x(),
-                                 uniform(rng, -0.5, 0.5) * slack.y());
+    const double jx = uniform(rng, -0.5, 0.5) * slack.x();  // x, then y: a fixed order
+    const double jy = uniform(rng, -0.5, 0.5) * slack.y();
+    const Eigen::Vector2d jitter(jx, jy);
     const Eigen::Vector2d shift = mid - 0.5 * (lo + hi) + jitter;
     for (auto& x : pts) x += shift;
     rope_layout l{polyline2(pts), {}};

@@ -1,19 +1,30 @@
 /// @file
-/// Portable random numbers for the synthetic rope images (internal): our own mappings from
-/// std::mt19937_64 bits, and a fast xoshiro256** stream for per-pixel sensor noise.
+/// The library's one source of reproducible random numbers: a seed type, an engine whose
+/// draws are mapped from its bits by our own arithmetic (never by the implementation-defined
+/// standard distributions), and a fast stream for bulk noise. Used by the simulated ropes and
+/// demonstrations (sim/), the test generators (testing/) and the restarts of numeric IK.
+/// See docs/geometry.md ("Random numbers").
 #pragma once
 
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <random>
+#include <span>
 #include <vector>
 
-namespace kpo::detail::synth {
+#include "kpo/core/assert.hpp"
 
-// std::uniform_*_distribution and std::normal_distribution are implementation-defined, so
-// the same seed would give other ropes with another standard library. These mappings use only
-// the engine's bits (which the standard fixes) and integer or IEEE arithmetic.
+namespace kpo {
+
+// std::uniform_*_distribution, std::normal_distribution and std::discrete_distribution are
+// implementation-defined: the same seed gives other numbers with another standard library.
+// std::mt19937_64 and splitmix64 are fixed bit for bit, and every mapping below uses only
+// their bits and integer or IEEE arithmetic, so a seed means the same draws everywhere.
+
+/// The seed of every random draw in kpo.
+using random_seed = std::uint64_t;
 
 /// splitmix64: seeds and hashes (Steele, Lea, Flood 2014).
 [[nodiscard]] constexpr std::uint64_t splitmix64(std::uint64_t x) noexcept {
@@ -37,6 +48,66 @@ namespace kpo::detail::synth {
   constexpr double mean = 131070.0, inv_sd = 1.0 / 37837.23142;
   return (static_cast<double>(s) - mean) * inv_sd;
 }
+
+/// The library's random engine: std::mt19937_64 seeded with the seed itself, with portable
+/// mappings of its bits. A standard UniformRandomBitGenerator (`operator()` gives the raw
+/// 64 bits), so it also drives code that only needs bits.
+class random_engine {
+ public:
+  using result_type = std::uint64_t;
+  explicit random_engine(random_seed seed = 0) : e_(seed) {}
+  [[nodiscard]] static constexpr result_type min() noexcept { return 0; }
+  [[nodiscard]] static constexpr result_type max() noexcept {
+    return std::numeric_limits<result_type>::max();
+  }
+  /// Raw 64 bits.
+  result_type operator()() { return e_(); }
+  /// Raw 64 bits (for seeding other streams).
+  result_type bits() { return e_(); }
+  /// Uniform in [0, 1) (`unit_double`).
+  double uniform() { return unit_double(e_()); }
+  /// Uniform in [a, b).
+  double uniform(double a, double b) { return a + (b - a) * uniform(); }
+  /// Uniform integer in [0, n) (n ≥ 1), by rejection: no modulo bias.
+  std::size_t index(std::size_t n) {
+    KPO_ASSERT(n >= 1, "random_engine::index of an empty range");
+    const auto range = static_cast<std::uint64_t>(n);
+    const std::uint64_t limit = max() - max() % range;
+    std::uint64_t x = 0;
+    do x = e_();
+    while (x >= limit);
+    return static_cast<std::size_t>(x % range);
+  }
+  /// Uniform integer in [a, b] (a ≤ b).
+  int integer(int a, int b) {
+    KPO_ASSERT(a <= b, "random_engine::integer of an empty range");
+    const auto span = static_cast<std::size_t>(static_cast<std::int64_t>(b) - a + 1);
+    return static_cast<int>(a + static_cast<std::int64_t>(index(span)));
+  }
+  /// True with probability p.
+  bool chance(double p) { return uniform() < p; }
+  /// Approximately standard normal (`irwin_hall_normal`).
+  double normal() { return irwin_hall_normal(e_()); }
+  /// An index i in [0, w.size()) with probability w[i] / Σw (weights ≥ 0, not all 0): the
+  /// first i whose running sum exceeds a uniform draw in [0, Σw).
+  std::size_t weighted_index(std::span<const double> w) {
+    double total = 0;
+    for (double x : w) total += x;
+    KPO_ASSERT(!w.empty() && total > 0, "random_engine::weighted_index needs a positive weight");
+    const double u = uniform() * total;
+    double acc = 0;
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      acc += w[i];
+      if (u < acc && w[i] > 0) return i;
+    }
+    for (std::size_t i = w.size(); i-- > 0;)  // rounding: the last positive weight
+      if (w[i] > 0) return i;
+    return 0;
+  }
+
+ private:
+  std::mt19937_64 e_;
+};
 
 /// Φ⁻¹(p), the standard normal quantile, for 0 < p < 1: Acklam's rational approximation
 /// (relative error < 1.2e-9), refined by one Halley step on erfc.
@@ -83,34 +154,10 @@ namespace kpo::detail::synth {
   return t.data();
 }
 
-/// The generator's random source: std::mt19937_64 with portable mappings.
-class rng {
- public:
-  explicit rng(std::uint64_t seed) : e_(splitmix64(seed)) {}
-  /// Uniform in [0, 1).
-  double uniform() { return unit_double(e_()); }
-  /// Uniform in [a, b).
-  double uniform(double a, double b) { return a + (b - a) * uniform(); }
-  /// Uniform integer in [a, b] (a ≤ b); the modulo bias is below 2^-40 for small ranges.
-  int integer(int a, int b) {
-    const auto span = static_cast<std::uint64_t>(static_cast<std::int64_t>(b) - a + 1);
-    return static_cast<int>(a + static_cast<std::int64_t>(e_() % span));
-  }
-  /// Approximately standard normal (`irwin_hall_normal`).
-  double normal() { return irwin_hall_normal(e_()); }
-  /// True with probability p.
-  bool chance(double p) { return uniform() < p; }
-  /// Raw 64 bits (for seeding other streams).
-  std::uint64_t bits() { return e_(); }
-
- private:
-  std::mt19937_64 e_;
-};
-
 /// xoshiro256** (Blackman, Vigna 2018): a fast stream for per-pixel noise.
-class fast_stream {
+class fast_random_stream {
  public:
-  explicit fast_stream(std::uint64_t seed) noexcept {
+  explicit fast_random_stream(random_seed seed) noexcept {
     std::uint64_t x = seed;
     for (auto& w : s_) w = splitmix64(x++);
   }
@@ -143,4 +190,4 @@ class fast_stream {
   std::uint64_t s_[4];
 };
 
-}  // namespace kpo::detail::synth
+}  // namespace kpo
