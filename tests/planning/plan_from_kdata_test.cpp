@@ -137,7 +137,8 @@ TEST_CASE("Malformed K-data in a sequence names the frame", "[planning][error]")
 TEST_CASE("Malformed K-data in a sequence is an invalid_kdata", "[planning][error]") {
   const auto d = kpo::random_demonstration(1, kpo::demonstration_options{}, 2);
   std::vector<kpo::kdata> ks{d.states[0].k, d.states[1].k};
-  ks[0].points[1].partner = 0;
+  REQUIRE(ks[1].points.size() >= 4);  // one step: a crossing
+  ks[1].points[1].partner = 0;
   CHECK_THROWS_AS(kpo::plan_from_kdata(ks), kpo::invalid_kdata);
-  CHECK_THROWS_WITH(kpo::plan_from_kdata(ks), Catch::StartsWith("frame 0: K-data point 1"));
+  CHECK_THROWS_WITH(kpo::plan_from_kdata(ks), Catch::StartsWith("frame 1: K-data point 1"));
 }

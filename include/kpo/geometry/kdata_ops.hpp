@@ -1,6 +1,7 @@
 /// @file
 /// Operations on K-data (SPEC §6, thesis §4.1.1): validation, segment access, arc lengths,
-/// points and directions at arc-length fractions, projection onto a segment, reversal.
+/// points and directions at arc-length fractions, projection onto a segment (a segment's chain
+/// as the kernel's `polyline2`, geometry/polyline.hpp), reversal.
 #pragma once
 
 #include <Eigen/Core>
@@ -15,6 +16,7 @@
 
 #include "kpo/core/error.hpp"
 #include "kpo/geometry/kdata.hpp"
+#include "kpo/geometry/polyline.hpp"
 
 namespace kpo {
 
@@ -180,17 +182,12 @@ class valid_kdata {
 
 /// Length (metres) of a segment's chain: the sum of its chord lengths. Complexity: O(chain).
 [[nodiscard]] inline double segment_length(const ksegment& g) noexcept {
-  double l = 0;
-  for (std::size_t i = 1; i < g.chain.size(); ++i) l += (g.chain[i] - g.chain[i - 1]).norm();
-  return l;
+  return polyline_length(g.chain);
 }
 
 /// Cumulative arc length at every chain point (`[0] = 0`, back = `segment_length`).
 [[nodiscard]] inline std::vector<double> chain_arc_lengths(const ksegment& g) {
-  std::vector<double> a(g.chain.size(), 0.0);
-  for (std::size_t i = 1; i < g.chain.size(); ++i)
-    a[i] = a[i - 1] + (g.chain[i] - g.chain[i - 1]).norm();
-  return a;
+  return polyline2(g.chain).arcs();
 }
 
 /// Length (metres) of the whole rope: the sum of the segment lengths. Complexity: O(size).
@@ -212,28 +209,14 @@ class valid_kdata {
 }
 
 namespace detail {
-// Locates arc-length fraction f of a chain: chord index i and the parameter t in [0, 1] on
-// chord (i, i+1). Zero-length chords are skipped.
-struct chain_location {
-  std::size_t i = 0;
-  double t = 0;
-};
-inline chain_location locate_fraction(const ksegment& g, double f, const char* what) {
+// The chain of a segment as the kernel's polyline (zero-length chords kept, never located),
+// after checking the fraction f.
+inline polyline2 chain_polyline(const ksegment& g, double f, const char* what) {
   if (g.chain.empty()) raise<invalid_input>(std::string(what) + ": the segment's chain is empty");
   if (!(f >= 0.0 && f <= 1.0))
     raise<invalid_input>(std::string(what) + ": fraction " + std::to_string(f) +
                          " is not in [0, 1]");
-  if (g.chain.size() == 1) return {0, 0};
-  const double total = segment_length(g);
-  if (!(total > 0)) return {0, 0};
-  const double target = f * total;
-  double acc = 0;
-  for (std::size_t i = 0; i + 1 < g.chain.size(); ++i) {
-    const double l = (g.chain[i + 1] - g.chain[i]).norm();
-    if (l > 0 && acc + l >= target) return {i, std::clamp((target - acc) / l, 0.0, 1.0)};
-    acc += l;
-  }
-  return {g.chain.size() - 2, 1.0};
+  return polyline2(g.chain);
 }
 }  // namespace detail
 
@@ -241,9 +224,8 @@ inline chain_location locate_fraction(const ksegment& g, double f, const char* w
 /// point), linearly interpolated along the chain.
 /// @throws invalid_input if f is not in [0, 1] or the chain is empty. Complexity: O(chain).
 [[nodiscard]] inline Eigen::Vector2d point_at_fraction(const ksegment& g, double f) {
-  const auto [i, t] = detail::locate_fraction(g, f, "point_at_fraction");
-  if (g.chain.size() == 1) return g.chain.front();
-  return (1 - t) * g.chain[i] + t * g.chain[i + 1];
+  const polyline2 pl = detail::chain_polyline(g, f, "point_at_fraction");
+  return pl.at(f * pl.length());
 }
 
 /// The unit rope direction at arc-length fraction f ∈ [0, 1] of a segment: the two
@@ -252,7 +234,8 @@ inline chain_location locate_fraction(const ksegment& g, double f, const char* w
 /// @throws invalid_input if f is not in [0, 1], the chain is empty, or there are fewer
 /// directions than chain points.
 [[nodiscard]] inline Eigen::Vector2d direction_at_fraction(const ksegment& g, double f) {
-  const auto [i, t] = detail::locate_fraction(g, f, "direction_at_fraction");
+  const polyline2 pl = detail::chain_polyline(g, f, "direction_at_fraction");
+  const auto [i, t] = pl.locate(f * pl.length());
   if (g.direction.size() != g.chain.size())
     detail::raise<invalid_input>("direction_at_fraction: " + std::to_string(g.chain.size()) +
                                  " chain points but " + std::to_string(g.direction.size()) +
@@ -308,26 +291,14 @@ struct segment_projection {
                                                              const Eigen::Vector2d& q) {
   if (g.chain.empty())
     detail::raise<invalid_input>("project_onto_segment: the segment's chain is empty");
+  const polyline2 pl(g.chain);
+  const auto pr = pl.project(q);
   segment_projection best;
-  best.point = g.chain.front();
-  best.distance = (q - g.chain.front()).norm();
-  double acc = 0;
-  for (std::size_t i = 0; i + 1 < g.chain.size(); ++i) {
-    const Eigen::Vector2d a = g.chain[i], d = g.chain[i + 1] - a;
-    const double l2 = d.squaredNorm();
-    const double t = l2 > 0 ? std::clamp((q - a).dot(d) / l2, 0.0, 1.0) : 0.0;
-    const Eigen::Vector2d c = a + t * d;
-    const double dist = (q - c).norm();
-    const double l = std::sqrt(l2);
-    if (dist < best.distance) {
-      best.point = c;
-      best.distance = dist;
-      best.arc_length = acc + t * l;
-      best.chord = i;
-    }
-    acc += l;
-  }
-  best.fraction = acc > 0 ? best.arc_length / acc : 0.0;
+  best.point = pr.nearest;
+  best.distance = pr.distance;
+  best.arc_length = pr.arc;
+  best.chord = pr.piece;
+  best.fraction = pl.length() > 0 ? pr.arc / pl.length() : 0.0;
   return best;
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "kpo/core/error.hpp"
+#include "kpo/geometry/intersect.hpp"
 #include "kpo/geometry/kdata.hpp"
 #include "kpo/geometry/kdata_ops.hpp"
 #include "kpo/topology/pdata.hpp"
@@ -21,7 +22,7 @@ namespace kpo {
 /// or 0 when the strands are parallel (|sin| ≤ 1e-9). Complexity: O(1).
 [[nodiscard]] inline int crossing_sign(const Eigen::Vector2d& upper,
                                        const Eigen::Vector2d& lower) noexcept {
-  const double z = upper.x() * lower.y() - upper.y() * lower.x();
+  const double z = cross2(upper, lower);
   const double scale = upper.norm() * lower.norm();
   if (!(std::abs(z) > 1e-9 * scale)) return 0;
   return z > 0 ? 1 : -1;

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "kpo/core/error.hpp"
+#include "kpo/geometry/intersect.hpp"
 #include "kpo/geometry/kdata.hpp"
 #include "kpo/geometry/kdata_ops.hpp"
 #include "kpo/planning/detail/rope_curve.hpp"
@@ -137,7 +138,7 @@ struct object_parameter_options {
   const Eigen::Vector2d d = ra.fitted_direction(ra.point_arc(cp), w, core);
   Eigen::Vector2d u = ra.fitted_direction(ra.point_arc(tp), w, core);
   if (start) u = -u;
-  double deg = std::atan2(d.x() * u.y() - d.y() * u.x(), d.dot(u)) * 180.0 / std::numbers::pi;
+  double deg = std::atan2(cross2(d, u), d.dot(u)) * 180.0 / std::numbers::pi;
   if (deg <= -180.0) deg += 360.0;
   c.argument = deg;
 
