@@ -19,8 +19,8 @@
 
 #include "kpo/planning/plan_from_frames.hpp"
 #include "kpo/sim/demonstration.hpp"
-#include "kpo/testing/plan_check.hpp"
 #include "kpo/sim/rope_renderer.hpp"
+#include "kpo/testing/plan_check.hpp"
 
 int main(int argc, char** argv) {
   const int count = argc > 1 ? std::atoi(argv[1]) : 10;
@@ -91,10 +91,11 @@ int main(int argc, char** argv) {
   const double pct = 100.0 * exact / count;
   std::cout << exact << " / " << count << " demonstrations planned exactly (" << pct << " %); "
             << steps << " steps (" << kinds[0] << " Cross, " << kinds[1] << " R1, " << kinds[2]
-            << " R2) and " << kinds[3] << " idle frames in " << frames << " frames, " << s
-            << " s; " << skipped << " seeds skipped (not generated)\n";
+            << " R2) and " << kinds[3] << " idle frames in " << frames << " frames, " << s << " s; "
+            << skipped << " seeds skipped (not generated)\n";
   const char* names[3] = {"position", "argument", "length"};
-  std::cout << "Cross parameter errors over " << errors[0].size() << " steps (median / 99th pct. / max):";
+  std::cout << "Cross parameter errors over " << errors[0].size()
+            << " steps (median / 99th pct. / max):";
   for (int k = 0; k < 3; ++k) {
     auto& e = errors[k];
     if (e.empty()) break;

@@ -8,8 +8,8 @@
 
 #include "kpo/sim/demonstration.hpp"
 #include "kpo/sim/knot_demonstrations.hpp"
-#include "kpo/testing/plan_check.hpp"
 #include "kpo/sim/rope_renderer.hpp"
+#include "kpo/testing/plan_check.hpp"
 
 namespace {
 

@@ -1,11 +1,11 @@
 // Renderer: pixels exactly where the tube projects, heights of the tube's top (upper strand
 // higher at every crossing), Lambert shading, noise and holes as configured, reproducibility.
 #include "kpo/sim/rope_renderer.hpp"
-#include "kpo/sim/rope_generator.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "kpo/sim/rope_generator.hpp"
 #include "sim_checks.hpp"
 
 using Catch::Matchers::Contains;

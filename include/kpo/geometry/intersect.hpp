@@ -60,10 +60,8 @@ struct line_hit {
   const Eigen::Vector2d u = p1 - p0;
   const double uu = u.squaredNorm();
   if (!(uu > 0)) return false;
-  if (std::abs(cross2(u, q1 - q0)) > parallel_tolerance * u.norm() * (q1 - q0).norm())
-    return false;
-  if (std::abs(cross2(u, q0 - p0)) > parallel_tolerance * u.norm() * (q0 - p0).norm())
-    return false;
+  if (std::abs(cross2(u, q1 - q0)) > parallel_tolerance * u.norm() * (q1 - q0).norm()) return false;
+  if (std::abs(cross2(u, q0 - p0)) > parallel_tolerance * u.norm() * (q0 - p0).norm()) return false;
   const double a = u.dot(q0 - p0) / uu, b = u.dot(q1 - p0) / uu;
   return std::max(std::min(a, b), 0.0) < std::min(std::max(a, b), 1.0);
 }

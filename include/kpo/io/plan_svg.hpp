@@ -143,7 +143,8 @@ inline std::pair<std::size_t, std::size_t> svg_around(const std::vector<Eigen::V
       if (s >= 1 && static_cast<std::size_t>(s) < r.point_at.size())
         svg << detail::svg_polyline(r.pts, r.point_at[static_cast<std::size_t>(s - 1)],
                                     r.point_at[static_cast<std::size_t>(s)], f,
-                                    "stroke=\"#f08a24\" stroke-width=\"" + svg_num(opt.rope_width, 1) +
+                                    "stroke=\"#f08a24\" stroke-width=\"" +
+                                        svg_num(opt.rope_width, 1) +
                                         "\" stroke-linecap=\"round\" stroke-opacity=\"0.9\"");
     }
     // Over/under: the upper strand redrawn over a white halo at each crossing.
@@ -173,8 +174,8 @@ inline std::pair<std::size_t, std::size_t> svg_around(const std::vector<Eigen::V
     // Text under the panel: the state, then the step that leaves it.
     double ty = f.y0 + h + 16;
     const auto line = [&](const std::string& text, const char* color = "#202020") {
-      svg << "<text x=\"" << svg_num(f.x0 + 4, 1) << "\" y=\"" << svg_num(ty, 1) << "\" fill=\"" << color
-          << "\">" << detail::svg_escape(text) << "</text>\n";
+      svg << "<text x=\"" << svg_num(f.x0 + 4, 1) << "\" y=\"" << svg_num(ty, 1) << "\" fill=\""
+          << color << "\">" << detail::svg_escape(text) << "</text>\n";
       ty += 14;
     };
     line(std::to_string(passage_count(k) / 2) + " crossing(s)" +

@@ -133,8 +133,7 @@ class demonstration_builder {
       : opt_(options), lim_(limits_of(options)), rng_(seed) {
     if (path.size() < 2)
       detail::raise<invalid_input>("demonstration: the initial path needs at least 2 points");
-    detail::demo::rope_layout l{detail::demo::polyline2(detail::demo::resample(path, lim_.spacing)),
-                                {}};
+    detail::demo::rope_layout l{detail::demo::path_through(resample(path, lim_.spacing)), {}};
     if (!detail::demo::self_intersections(l.path, lim_.clearance).empty())
       detail::raise<invalid_input>("demonstration: the initial path crosses itself");
     if (auto why = detail::demo::check_layout(l, lim_))
@@ -228,7 +227,7 @@ class demonstration_builder {
     q.segment = start ? n + 2 - segment : segment;
     q.position = start ? 1 - position : position;
     q.side = start ? -side : side;
-    q.first_upper = (first == level::upper) != start;
+    q.upper = (first == level::upper) != start;
     auto r = detail::demo::curl_end(oriented(start), q, lim_, rng_, opt_.tries);
     return r && accept(std::move(*r), start, demo_step_kind::r1);
   }
@@ -256,7 +255,7 @@ class demonstration_builder {
     q.segment = start ? n + 2 - segment : segment;
     q.position = start ? 1 - position : position;
     q.side = start ? -side : side;
-    q.tongue_over = tongue_level == level::upper;
+    q.upper = tongue_level == level::upper;
     auto r = detail::demo::tongue_end(oriented(start), q, lim_, rng_, opt_.tries);
     return r && accept(std::move(*r), start, demo_step_kind::r2);
   }

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
+#include <numbers>
 #include <vector>
 
 namespace kpo {
@@ -23,5 +25,18 @@ struct rope_centreline {
   double spacing = 0;
   friend bool operator==(const rope_centreline&, const rope_centreline&) = default;
 };
+
+namespace detail {
+/// The height profile of a strand lifted over another at a crossing, at arc distance `a` from
+/// its passage: 1 on the plateau |a| ≤ `plateau`, a C¹ cosine ramp down to 0 at
+/// `plateau + ramp`. A simulated centreline's height is r + 2r·lift (the upper strand rests
+/// on the lower one). Shared by the rope generator and the demonstrations' layouts.
+[[nodiscard]] inline double lift_profile(double a, double plateau, double ramp) noexcept {
+  a = std::abs(a);
+  if (a <= plateau) return 1;
+  if (a >= plateau + ramp) return 0;
+  return 0.5 * (1 + std::cos(std::numbers::pi * (a - plateau) / ramp));
+}
+}  // namespace detail
 
 }  // namespace kpo

@@ -18,11 +18,14 @@
 
 #include "kpo/core/assert.hpp"
 #include "kpo/core/error.hpp"
+#include "kpo/core/random.hpp"
 #include "kpo/geometry/centreline.hpp"
+#include "kpo/geometry/curve_kdata.hpp"
+#include "kpo/geometry/intersect.hpp"
 #include "kpo/geometry/kdata.hpp"
 #include "kpo/geometry/kdata_ops.hpp"
 #include "kpo/geometry/kdata_to_pdata.hpp"
-#include "kpo/core/random.hpp"
+#include "kpo/geometry/polyline.hpp"
 #include "kpo/sim/rope_centreline.hpp"
 #include "kpo/topology/pdata.hpp"
 #include "kpo/vision/camera.hpp"
@@ -68,10 +71,6 @@ struct rope_generator_config {
 };
 
 namespace detail::synth {
-
-inline double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) noexcept {
-  return a.x() * b.y() - a.y() * b.x();
-}
 
 [[noreturn]] inline void bad_config(const std::string& field, const std::string& why) {
   raise<invalid_input>("rope_generator_config." + field + ": " + why);
@@ -125,47 +124,6 @@ struct crossing_rec {
   bool first_upper;
 };
 
-// A dense uniform grid of point indices; points are appended in index order, so removing the
-// newest points pops cell backs.
-class point_grid {
- public:
-  point_grid(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double cell)
-      : lo_(lo), cell_(cell) {
-    nx_ = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / cell)) + 1);
-    ny_ = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / cell)) + 1);
-    cells_.resize(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_));
-  }
-  void clear() {
-    for (auto& v : cells_) v.clear();
-  }
-  void insert(std::size_t i, const Eigen::Vector2d& p) { cells_[index(p)].push_back(i); }
-  void remove_last([[maybe_unused]] std::size_t i, const Eigen::Vector2d& p) {
-    auto& v = cells_[index(p)];
-    KPO_ASSERT(!v.empty() && v.back() == i, "grid removal out of order");
-    v.pop_back();
-  }
-  template <class F>
-  void for_near(const Eigen::Vector2d& p, F&& f) const {
-    const int cx = coord(p.x() - lo_.x(), nx_), cy = coord(p.y() - lo_.y(), ny_);
-    for (int y = std::max(0, cy - 1); y <= std::min(ny_ - 1, cy + 1); ++y)
-      for (int x = std::max(0, cx - 1); x <= std::min(nx_ - 1, cx + 1); ++x)
-        for (std::size_t i : cells_[static_cast<std::size_t>(y * nx_ + x)]) f(i);
-  }
-
- private:
-  [[nodiscard]] int coord(double v, int n) const {
-    return std::clamp(static_cast<int>(std::floor(v / cell_)), 0, n - 1);
-  }
-  [[nodiscard]] std::size_t index(const Eigen::Vector2d& p) const {
-    return static_cast<std::size_t>(coord(p.y() - lo_.y(), ny_) * nx_ +
-                                    coord(p.x() - lo_.x(), nx_));
-  }
-  Eigen::Vector2d lo_;
-  double cell_;
-  int nx_ = 1, ny_ = 1;
-  std::vector<std::vector<std::size_t>> cells_;
-};
-
 // One attempt: a curvature-controlled walk that accepts approaches to earlier strands only as
 // clean transversal crossings (going straight through them), and otherwise backs up and turns
 // away. Returns false if the attempt has to be abandoned.
@@ -187,7 +145,7 @@ class rope_walk {
         local_(std::numbers::pi * clear_ / 2),
         local_end_(std::numbers::pi * end_clear_ / 2),
         query_(std::max(clear_, end_clear_)),
-        grid_(reg.lo, reg.hi, query_) {
+        grid_(reg.lo, reg.hi, query_) {  // points appended in index order, removed newest first
     const Eigen::Vector2d ext = reg.hi - reg.lo;
     min_side_ = std::min(ext.x(), ext.y());
     // a rope much longer than area / clearance cannot keep its strands apart
@@ -215,7 +173,7 @@ class rope_walk {
 
   template <class F>
   void for_near(const Eigen::Vector2d& p, F&& f) const {
-    grid_.for_near(p, f);
+    grid_.for_each_near(p, f);
   }
 
   // Results.
@@ -291,7 +249,7 @@ class rope_walk {
     unexplained.clear();
     bool tip_conflict = false;
     std::size_t tip_j = 0;
-    grid_.for_near(pn, [&](std::size_t j) {
+    grid_.for_each_near(pn, [&](std::size_t j) {
       const double gap = sn - arc(j);
       if (gap <= local_) return;
       const double d = (pn - p_[j]).norm();
@@ -336,20 +294,17 @@ class rope_walk {
 
   // An earlier chord that the chord (p_i, pn) intersects away from every recorded crossing.
   std::optional<std::size_t> stray_intersection(std::size_t i, const Eigen::Vector2d& pn) const {
-    const Eigen::Vector2d a = p_[i], d = pn - a;
+    const Eigen::Vector2d a = p_[i];
     const double si = arc(i);
     std::optional<std::size_t> hit;
-    grid_.for_near(pn, [&](std::size_t j) {
+    grid_.for_each_near(pn, [&](std::size_t j) {
       if (hit) return;
       for (std::size_t m : {j > 0 ? j - 1 : j, j}) {
         if (m + 1 >= p_.size() || arc(m + 1) > si - step_) continue;  // not a neighbour
-        const Eigen::Vector2d q = p_[m], e = p_[m + 1] - q;
-        const double den = cross2(d, e);
-        if (std::abs(den) < 1e-14 * step_ * step_) continue;
-        const Eigen::Vector2d qa = q - a;
-        const double u = cross2(qa, e) / den, t = cross2(qa, d) / den;
-        if (u < 0 || u >= 1 || t < 0 || t >= 1) continue;
-        const double s_cur = si + u * step_, s_old = (static_cast<double>(m) + t) * step_;
+        const auto cut = segment_intersection(a, pn, p_[m], p_[m + 1]);
+        if (!cut) continue;
+        const double s_cur = si + cut->t * step_;
+        const double s_old = (static_cast<double>(m) + cut->s) * step_;
         const double tol = 1e-6 * step_;
         bool known = false;
         for (const crossing_rec& x : xs_)
@@ -381,12 +336,10 @@ class rope_walk {
     double best_t = 0;
     for (std::size_t m = m0; m < m1; ++m) {
       if (arc(m + 1) > sn - local_) break;
-      const Eigen::Vector2d q = p_[m], e = p_[m + 1] - p_[m];
-      const double den = cross2(h, e);
-      if (std::abs(den) < 1e-12 * e.norm()) continue;
-      const Eigen::Vector2d qp = q - pn;
-      const double a = cross2(qp, e) / den;
-      const double t = cross2(qp, h) / den;
+      // The ray pn + a·h against the chord (m, m+1), half-open there.
+      const auto ray = line_intersection(pn, h, p_[m], p_[m + 1] - p_[m]);
+      if (!ray) continue;
+      const double a = ray->t, t = ray->s;
       if (a >= 0 && a <= max_a && t >= 0 && t < 1 && a < best_a) {
         best_a = a;
         best_m = m;
@@ -454,7 +407,7 @@ class rope_walk {
     for (const crossing_rec& x : xs_)
       if (s - x.s_second < end_sep_) return false;
     bool ok = true;
-    grid_.for_near(p_[i], [&](std::size_t j) {
+    grid_.for_each_near(p_[i], [&](std::size_t j) {
       if (s - arc(j) > local_end_ && (p_[i] - p_[j]).norm() < end_clear_) ok = false;
     });
     return ok;
@@ -466,7 +419,7 @@ class rope_walk {
   double w_, step_, clear_, end_clear_, sep_, end_sep_, bend_, kmax_, ramp_, local_, local_end_,
       query_;
   double min_side_ = 0, max_len_ = 0;
-  point_grid grid_;
+  uniform_grid grid_;
   std::vector<Eigen::Vector2d> p_;
   std::vector<double> phi_, kappa_;
   std::vector<crossing_rec> xs_;
@@ -474,15 +427,6 @@ class rope_walk {
   int fails_ = 0, avoid_steps_ = 0;
   double avoid_sign_ = 1, straight_until_ = -1, target_end_ = 0;
 };
-
-// The height profile of a lifted strand: 1 on the plateau |a| ≤ a0, a C¹ cosine ramp down to
-// 0 at a0 + ramp.
-inline double lift_shape(double a, double a0, double ramp) {
-  a = std::abs(a);
-  if (a <= a0) return 1;
-  if (a >= a0 + ramp) return 0;
-  return 0.5 * (1 + std::cos(std::numbers::pi * (a - a0) / ramp));
-}
 
 }  // namespace detail::synth
 
@@ -571,8 +515,8 @@ inline void validate(const rope_generator_config& c) {
       const double s = static_cast<double>(i) * step;
       double lift = 0;
       for (const crossing_rec& x : xs)
-        lift = std::max(
-            lift, lift_shape(s - (x.first_upper ? x.s_first : x.s_second), x.a0, walk.ramp()));
+        lift = std::max(lift, detail::lift_profile(s - (x.first_upper ? x.s_first : x.s_second),
+                                                   x.a0, walk.ramp()));
       c.points[i] = Eigen::Vector3d(p[i].x(), p[i].y(), r + 2 * r * lift);
       c.tangents[i] = Eigen::Vector2d(std::cos(phi[i]), std::sin(phi[i]));
     }
@@ -617,67 +561,24 @@ inline void validate(const rope_generator_config& c) {
     out.crossings.push_back(rc);
   }
 
-  // Ground-truth K-data: passages in rope order.
-  struct passage {
-    double s;
-    std::size_t crossing;
-    bool upper;
+  // Ground-truth K-data: passages in rope order, at (piece, t) of the uniform sampling.
+  const auto location = [&](double s) {
+    const double f = std::clamp(s / step, 0.0, static_cast<double>(np - 1));
+    const auto m = std::min(static_cast<std::size_t>(f), np - 2);
+    return polyline_location{m, f - static_cast<double>(m)};
   };
-  std::vector<passage> ps;
+  std::vector<curve_passage> ps;
   for (std::size_t q = 0; q < out.crossings.size(); ++q) {
     const rope_crossing& x = out.crossings[q];
-    ps.push_back({x.first_arc, q, x.first_upper});
-    ps.push_back({x.second_arc, q, !x.first_upper});
+    ps.push_back({location(x.first_arc), x.point, tangent_at(x.first_arc), x.first_upper, q});
+    ps.push_back({location(x.second_arc), x.point, tangent_at(x.second_arc), !x.first_upper, q});
   }
-  std::sort(ps.begin(), ps.end(), [](const passage& a, const passage& b) { return a.s < b.s; });
-  kdata& k = out.truth_kdata;
-  const int n = static_cast<int>(ps.size());
-  k.points.resize(static_cast<std::size_t>(n) + 2);
-  const Eigen::Vector2d start = p.front(), end = p.back();
-  k.points.front() = {point_kind::start, start, cam.to_pixel(start), 0};
-  k.points.back() = {point_kind::end, end, cam.to_pixel(end), 0};
-  std::vector<int> first_index(out.crossings.size(), 0);
-  for (int i = 1; i <= n; ++i) {
-    const passage& q = ps[static_cast<std::size_t>(i - 1)];
-    kpoint& kp = k.points[static_cast<std::size_t>(i)];
-    kp.kind = q.upper ? point_kind::upper : point_kind::lower;
-    kp.table = out.crossings[q.crossing].point;
-    kp.pixel = cam.to_pixel(kp.table);
-    if (first_index[q.crossing] == 0) {
-      first_index[q.crossing] = i;
-    } else {
-      kp.partner = first_index[q.crossing];
-      k.points[static_cast<std::size_t>(kp.partner)].partner = i;
-    }
-  }
-  k.segments.resize(static_cast<std::size_t>(n) + 1);
-  std::size_t v = 1;  // next sample to emit (sample 0 is the start terminal)
-  for (int s = 1; s <= n + 1; ++s) {
-    ksegment& g = k.segments[static_cast<std::size_t>(s - 1)];
-    if (s == 1) {
-      g.chain.push_back(start);
-      g.direction.push_back(c.tangents.front());
-    } else {
-      const passage& a = ps[static_cast<std::size_t>(s - 2)];
-      g.chain.push_back(out.crossings[a.crossing].point);
-      g.direction.push_back(tangent_at(a.s));
-    }
-    const double start_s = s == 1 ? 0.0 : ps[static_cast<std::size_t>(s - 2)].s;
-    const double end_s =
-        s <= n ? ps[static_cast<std::size_t>(s - 1)].s : static_cast<double>(np - 1) * step;
-    while (v + 1 < np && static_cast<double>(v) * step <= start_s) ++v;
-    for (; v + 1 < np && static_cast<double>(v) * step < end_s; ++v) {
-      g.chain.push_back(p[v]);
-      g.direction.push_back(c.tangents[v]);
-    }
-    if (s <= n) {
-      g.chain.push_back(out.crossings[ps[static_cast<std::size_t>(s - 1)].crossing].point);
-      g.direction.push_back(tangent_at(end_s));
-    } else {
-      g.chain.push_back(end);
-      g.direction.push_back(c.tangents.back());
-    }
-  }
+  std::sort(ps.begin(), ps.end(), [](const curve_passage& a, const curve_passage& b) {
+    return std::pair{a.at.piece, a.at.t} < std::pair{b.at.piece, b.at.t};
+  });
+  out.truth_kdata = kdata_from_curve(p, c.tangents, ps,
+                                     [&](const Eigen::Vector2d& t) { return cam.to_pixel(t); });
+  const kdata& k = out.truth_kdata;
   out.truth_pdata = kdata_to_pdata(k);
   return out;
 }

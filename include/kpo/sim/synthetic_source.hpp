@@ -52,8 +52,7 @@ class synthetic_source {
   /// @throws invalid_input if no rope with the drawn crossing count fits (see `generate_rope`).
   std::optional<frame_type> next() {
     if (index_ >= cfg_.frames) return std::nullopt;
-    const std::uint64_t base =
-        splitmix64(cfg_.seed ^ (0x632be59bd9b4e019ull * (index_ + 1)));
+    const std::uint64_t base = splitmix64(cfg_.seed ^ (0x632be59bd9b4e019ull * (index_ + 1)));
     random_engine pick(splitmix64(base));
     rope_generator_config rc = cfg_.rope;
     rc.crossings = pick.integer(cfg_.min_crossings, cfg_.max_crossings);

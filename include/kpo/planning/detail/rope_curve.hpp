@@ -1,5 +1,6 @@
 /// @file
-/// A K-data's rope as one arc-length parametrised polyline (internal to the planning layer).
+/// A K-data's rope as one arc-length parametrised polyline (the kernel's `polyline2`) with the
+/// arc positions of its points and a fitted direction (internal to the planning layer).
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -13,6 +14,7 @@
 #include "kpo/core/assert.hpp"
 #include "kpo/core/error.hpp"
 #include "kpo/geometry/kdata.hpp"
+#include "kpo/geometry/polyline.hpp"
 
 namespace kpo::detail {
 
@@ -31,6 +33,8 @@ class rope_curve {
                            std::to_string(k.segments.size()) +
                            " segments (expected n+2 points and n+1 segments, n+1 >= 1)");
     point_arc_.assign(k.points.size(), 0.0);
+    std::vector<Eigen::Vector2d> pts;
+    std::vector<double> arc;
     for (std::size_t s = 0; s < k.segments.size(); ++s) {
       const auto& chain = k.segments[s].chain;
       if (chain.empty())
@@ -41,17 +45,18 @@ class rope_curve {
                                        ", chain point " + std::to_string(i) + ": not finite");
         // Consecutive segments share the K-data point between them: a repeated vertex adds
         // nothing; a gap (a chain that starts off its point) is bridged by a straight piece.
-        const double step = pts_.empty() ? 0.0 : (chain[i] - pts_.back()).norm();
-        if (!pts_.empty() && step == 0.0) continue;
-        arc_.push_back(pts_.empty() ? 0.0 : arc_.back() + step);
-        pts_.push_back(chain[i]);
+        const double step = pts.empty() ? 0.0 : (chain[i] - pts.back()).norm();
+        if (!pts.empty() && step == 0.0) continue;
+        arc.push_back(pts.empty() ? 0.0 : arc.back() + step);
+        pts.push_back(chain[i]);
       }
-      point_arc_[s + 1] = arc_.back();
+      point_arc_[s + 1] = arc.back();
     }
+    curve_ = polyline2(std::move(pts));  // the same cumulative arcs, summed in the same order
   }
 
   /// The rope's length (sum of the chains' lengths).
-  [[nodiscard]] double length() const noexcept { return arc_.back(); }
+  [[nodiscard]] double length() const noexcept { return curve_.length(); }
   /// Arc position of K-data point `i` (0 = start tip, n+1 = end tip).
   [[nodiscard]] double point_arc(int i) const noexcept {
     KPO_ASSERT(i >= 0 && static_cast<std::size_t>(i) < point_arc_.size(), "point out of range");
@@ -59,14 +64,7 @@ class rope_curve {
   }
 
   /// The point at arc position `a`, clamped to [0, length()]. Complexity: O(log N).
-  [[nodiscard]] Eigen::Vector2d at(double a) const noexcept {
-    if (pts_.size() == 1 || a <= 0) return pts_.front();
-    if (a >= length()) return pts_.back();
-    const auto it = std::upper_bound(arc_.begin(), arc_.end(), a);
-    const auto j = static_cast<std::size_t>(it - arc_.begin());  // arc_[j-1] <= a < arc_[j]
-    const double t = (a - arc_[j - 1]) / (arc_[j] - arc_[j - 1]);
-    return (1 - t) * pts_[j - 1] + t * pts_[j];
-  }
+  [[nodiscard]] Eigen::Vector2d at(double a) const noexcept { return curve_.at(a); }
 
   /// Unit tracing direction at arc position `a` by a local quadratic fit: the derivative at `a`
   /// of the least-squares parabola through the rope's vertices within arc distance `w` of `a`
@@ -79,6 +77,8 @@ class rope_curve {
     Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
     Eigen::Matrix<double, 3, 2> rhs = Eigen::Matrix<double, 3, 2>::Zero();
     int used = 0;
+    const auto& arc_ = curve_.arcs();
+    const auto& pts_ = curve_.points();
     const auto lo = std::lower_bound(arc_.begin(), arc_.end(), a - w) - arc_.begin();
     for (auto i = static_cast<std::size_t>(lo); i < arc_.size() && arc_[i] <= a + w; ++i) {
       const double t = arc_[i] - a;
@@ -99,17 +99,13 @@ class rope_curve {
   }
 
   /// Unit tracing direction at arc position `a`: the chord from `a − w` to `a + w` (clamped to
-  /// the rope). A symmetric chord is parallel to the tangent of a circular arc at its middle,
-  /// and it averages out the pixel noise of a vision chain. Zero if the rope is a point.
+  /// the rope, `polyline2::chord_direction`). Zero if the rope is a point.
   [[nodiscard]] Eigen::Vector2d direction(double a, double w) const noexcept {
-    const Eigen::Vector2d d = at(a + w) - at(a - w);
-    const double n = d.norm();
-    return n > 0 ? Eigen::Vector2d(d / n) : Eigen::Vector2d::Zero();
+    return curve_.chord_direction(a, w);
   }
 
  private:
-  std::vector<Eigen::Vector2d> pts_;
-  std::vector<double> arc_;
+  polyline2 curve_;
   std::vector<double> point_arc_;
 };
 

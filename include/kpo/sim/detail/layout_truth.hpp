@@ -10,8 +10,11 @@
 #include <numbers>
 #include <vector>
 
+#include "kpo/geometry/curve_kdata.hpp"
+#include "kpo/geometry/intersect.hpp"
 #include "kpo/geometry/kdata.hpp"
 #include "kpo/sim/detail/rope_layout.hpp"
+#include "kpo/sim/rope_centreline.hpp"
 #include "kpo/topology/pdata.hpp"
 
 namespace kpo::detail::demo {
@@ -43,7 +46,7 @@ struct layout_passage {
 [[nodiscard]] inline std::vector<int> crossing_signs(const rope_layout& l, double h) {
   std::vector<int> s;
   for (const auto& c : l.crossings)
-    s.push_back(cross_z(l.path.tangent(c.upper, h), l.path.tangent(c.lower, h)) > 0 ? 1 : -1);
+    s.push_back(cross2(tangent(l.path, c.upper, h), tangent(l.path, c.lower, h)) > 0 ? 1 : -1);
   return s;
 }
 
@@ -59,35 +62,20 @@ struct layout_passage {
   return pdata::from_columns(sigma, attr);
 }
 
-/// The exact K-data of a layout (SPEC §6): points at the tips and passages, segments with
-/// their chains between them and unit tangents along the tracing direction. `to_pixel` maps a
-/// table position to its pixel position.
+/// The exact K-data of a layout (SPEC §6), by `kdata_from_curve`: points at the tips and
+/// passages, segments with the layout's vertices between them and unit tangents (chords of
+/// half-width `h`) along the tracing direction. `to_pixel` maps a table position to its pixel
+/// position.
 template <class ToPixel>
 [[nodiscard]] kdata layout_kdata(const rope_layout& l, double h, ToPixel&& to_pixel) {
-  const auto ps = passages_of(l);
-  kdata k;
-  std::vector<double> arcs{0.0};
-  k.points.push_back({point_kind::start, l.path.at(0), to_pixel(l.path.at(0)), 0});
-  for (const auto& p : ps) {
-    const Eigen::Vector2d x = l.path.at(p.arc);
-    k.points.push_back({p.upper ? point_kind::upper : point_kind::lower, x, to_pixel(x),
-                        static_cast<int>(p.partner) + 1});
-    arcs.push_back(p.arc);
-  }
-  const Eigen::Vector2d e = l.path.at(l.path.length());
-  k.points.push_back({point_kind::end, e, to_pixel(e), 0});
-  arcs.push_back(l.path.length());
-  for (std::size_t s = 0; s + 1 < arcs.size(); ++s) {
-    ksegment seg;
-    seg.chain = l.path.part(arcs[s], arcs[s + 1]);
-    double along = arcs[s];
-    for (std::size_t i = 0; i < seg.chain.size(); ++i) {
-      if (i > 0) along += (seg.chain[i] - seg.chain[i - 1]).norm();
-      seg.direction.push_back(l.path.tangent(along, h));
-    }
-    k.segments.push_back(std::move(seg));
-  }
-  return k;
+  const auto& a = l.path.arcs();
+  std::vector<Eigen::Vector2d> dirs(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) dirs[i] = tangent(l.path, a[i], h);
+  std::vector<curve_passage> ps;
+  for (const auto& p : passages_of(l))
+    ps.push_back(
+        {l.path.locate(p.arc), l.path.at(p.arc), tangent(l.path, p.arc, h), p.upper, p.crossing});
+  return kdata_from_curve(l.path.points(), dirs, ps, to_pixel);
 }
 
 /// The height of the rope's centre above the table at every vertex: the radius, plus a lift of
@@ -100,15 +88,8 @@ template <class ToPixel>
   const auto& a = l.path.arcs();
   std::vector<double> z(a.size(), radius);
   for (const auto& c : l.crossings)
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      const double t = std::abs(a[i] - c.upper);
-      double lift = 0;
-      if (t <= plateau)
-        lift = 1;
-      else if (t < plateau + ramp)
-        lift = 0.5 * (1 + std::cos(std::numbers::pi * (t - plateau) / ramp));
-      z[i] = std::max(z[i], radius + 2 * radius * lift);
-    }
+    for (std::size_t i = 0; i < a.size(); ++i)
+      z[i] = std::max(z[i], radius + 2 * radius * lift_profile(a[i] - c.upper, plateau, ramp));
   return z;
 }
 

@@ -8,23 +8,19 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <cstdint>
-#include <limits>
 #include <numbers>
 #include <optional>
-#include <random>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "kpo/core/assert.hpp"
+#include "kpo/geometry/intersect.hpp"
+#include "kpo/geometry/polyline.hpp"
 
 namespace kpo::detail::demo {
 
-/// 2-D cross product (z of the 3-D one).
-[[nodiscard]] inline double cross_z(const Eigen::Vector2d& a, const Eigen::Vector2d& b) noexcept {
-  return a.x() * b.y() - a.y() * b.x();
-}
 /// `v` turned counter-clockwise by `rad`.
 [[nodiscard]] inline Eigen::Vector2d rotated(const Eigen::Vector2d& v, double rad) noexcept {
   const double c = std::cos(rad), s = std::sin(rad);
@@ -38,68 +34,18 @@ namespace kpo::detail::demo {
   return deg;
 }
 
-/// A polyline with the cumulative arc length at every vertex; consecutive vertices distinct.
-class polyline2 {
- public:
-  polyline2() = default;
-  /// Takes the vertices, dropping exact repeats. Precondition: at least one vertex.
-  explicit polyline2(const std::vector<Eigen::Vector2d>& pts) {
-    for (const auto& q : pts) {
-      if (!p_.empty() && (q - p_.back()).norm() == 0.0) continue;
-      a_.push_back(p_.empty() ? 0.0 : a_.back() + (q - p_.back()).norm());
-      p_.push_back(q);
-    }
-    KPO_ASSERT(!p_.empty(), "a polyline needs a vertex");
-  }
+/// A layout's centreline through `pts`: the kernel's polyline with exact repeats dropped.
+/// Precondition: at least one point.
+[[nodiscard]] inline polyline2 path_through(const std::vector<Eigen::Vector2d>& pts) {
+  KPO_ASSERT(!pts.empty(), "a polyline needs a vertex");
+  return polyline2::without_repeats(pts);
+}
 
-  [[nodiscard]] double length() const noexcept { return a_.empty() ? 0.0 : a_.back(); }
-  [[nodiscard]] std::size_t size() const noexcept { return p_.size(); }
-  [[nodiscard]] const std::vector<Eigen::Vector2d>& points() const noexcept { return p_; }
-  [[nodiscard]] const std::vector<double>& arcs() const noexcept { return a_; }
-
-  /// Index j of the piece [j, j+1] holding arc position s (clamped).
-  [[nodiscard]] std::size_t piece(double s) const noexcept {
-    if (p_.size() < 2 || s <= 0) return 0;
-    if (s >= length()) return p_.size() - 2;
-    return static_cast<std::size_t>(std::upper_bound(a_.begin(), a_.end(), s) - a_.begin()) - 1;
-  }
-  /// The point at arc position s (clamped to the polyline).
-  [[nodiscard]] Eigen::Vector2d at(double s) const noexcept {
-    if (p_.size() == 1) return p_[0];
-    s = std::clamp(s, 0.0, length());
-    const std::size_t j = piece(s);
-    const double t = (s - a_[j]) / (a_[j + 1] - a_[j]);
-    return (1 - t) * p_[j] + t * p_[j + 1];
-  }
-  /// Unit tangent at s from the chord s − h … s + h (clamped).
-  [[nodiscard]] Eigen::Vector2d tangent(double s, double h) const noexcept {
-    const Eigen::Vector2d d = at(s + h) - at(s - h);
-    return d.norm() > 0 ? Eigen::Vector2d(d.normalized()) : Eigen::Vector2d(1, 0);
-  }
-  /// Vertices of the part between arc positions s0 < s1: the exact end points and every vertex
-  /// strictly between them.
-  [[nodiscard]] std::vector<Eigen::Vector2d> part(double s0, double s1) const {
-    std::vector<Eigen::Vector2d> out{at(s0)};
-    for (std::size_t i = 0; i < p_.size(); ++i)
-      if (a_[i] > s0 && a_[i] < s1) out.push_back(p_[i]);
-    out.push_back(at(s1));
-    return out;
-  }
-
- private:
-  std::vector<Eigen::Vector2d> p_;
-  std::vector<double> a_;
-};
-
-/// `pts` resampled at (nearly) uniform arc-length spacing ≤ `spacing`, end points kept.
-[[nodiscard]] inline std::vector<Eigen::Vector2d> resample(const std::vector<Eigen::Vector2d>& pts,
-                                                           double spacing) {
-  const polyline2 pl(pts);
-  const int n = std::max(1, static_cast<int>(std::ceil(pl.length() / spacing)));
-  std::vector<Eigen::Vector2d> out;
-  out.reserve(static_cast<std::size_t>(n) + 1);
-  for (int i = 0; i <= n; ++i) out.push_back(pl.at(pl.length() * i / n));
-  return out;
+/// Unit tangent of a layout's centreline at s from the chord s − h … s + h (clamped), or the
+/// x axis where the chord vanishes.
+[[nodiscard]] inline Eigen::Vector2d tangent(const polyline2& path, double s, double h) noexcept {
+  const Eigen::Vector2d d = path.chord_direction(s, h);
+  return d.norm() > 0 ? d : Eigen::Vector2d(1, 0);
 }
 
 /// A crossing of a layout: the arc positions of its upper and lower passages.
@@ -117,93 +63,17 @@ struct intersection {
   double sin_angle = 0;
 };
 
-/// A uniform grid over the pieces of a polyline (cells of a given size over its bounding box,
-/// stored compressed: one array of piece indices, cell by cell), for near-linear-time
-/// proximity queries.
-class piece_grid {
- public:
-  piece_grid(const polyline2& pl, double cell) : cell_(cell) {
-    const auto& p = pl.points();
-    lo_ = p.front();
-    Eigen::Vector2d hi = p.front();
-    for (const auto& q : p) lo_ = lo_.cwiseMin(q), hi = hi.cwiseMax(q);
-    nx_ = static_cast<long>((hi.x() - lo_.x()) / cell_) + 1;
-    ny_ = static_cast<long>((hi.y() - lo_.y()) / cell_) + 1;
-    start_.assign(static_cast<std::size_t>(nx_ * ny_) + 1, 0);
-    const auto each_cell = [&](std::size_t j, auto&& f) {
-      const Eigen::Vector2d a = p[j].cwiseMin(p[j + 1]), b = p[j].cwiseMax(p[j + 1]);
-      for (long x = kx(a.x()); x <= kx(b.x()); ++x)
-        for (long y = ky(a.y()); y <= ky(b.y()); ++y) f(static_cast<std::size_t>(y * nx_ + x));
-    };
-    for (std::size_t j = 0; j + 1 < p.size(); ++j)
-      each_cell(j, [&](std::size_t c) { ++start_[c + 1]; });
-    for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
-    items_.resize(start_.back());
-    std::vector<std::size_t> fill(start_.begin(), start_.end() - 1);
-    for (std::size_t j = 0; j + 1 < p.size(); ++j)
-      each_cell(j, [&](std::size_t c) { items_[fill[c]++] = j; });
-  }
-  /// Calls f(j) for the pieces in the cells that overlap the box [lo, hi] (with repeats).
-  template <class F>
-  void near(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, F&& f) const {
-    const long x0 = std::max(0L, kx(lo.x())), x1 = std::min(nx_ - 1, kx(hi.x()));
-    const long y0 = std::max(0L, ky(lo.y())), y1 = std::min(ny_ - 1, ky(hi.y()));
-    for (long y = y0; y <= y1; ++y)
-      for (long x = x0; x <= x1; ++x) {
-        const auto c = static_cast<std::size_t>(y * nx_ + x);
-        for (std::size_t k = start_[c]; k < start_[c + 1]; ++k) f(items_[k]);
-      }
-  }
-
- private:
-  [[nodiscard]] long kx(double v) const noexcept {
-    return static_cast<long>(std::floor((v - lo_.x()) / cell_));
-  }
-  [[nodiscard]] long ky(double v) const noexcept {
-    return static_cast<long>(std::floor((v - lo_.y()) / cell_));
-  }
-  double cell_;
-  Eigen::Vector2d lo_ = Eigen::Vector2d::Zero();
-  long nx_ = 1, ny_ = 1;
-  std::vector<std::size_t> start_;
-  std::vector<std::size_t> items_;
-};
-
-/// Every proper intersection of non-adjacent pieces of `pl`, sorted by a1.
-/// Complexity: O(N) for a rope that keeps its clearance (grid cells of the given size).
+/// Every proper intersection of non-adjacent pieces of `pl` (`self_crossings` with grid cells
+/// of the given size; collinear pieces do not cross), sorted by a1.
+/// Complexity: O(N) for a rope that keeps its clearance.
 [[nodiscard]] inline std::vector<intersection> self_intersections(const polyline2& pl,
                                                                   double cell) {
   std::vector<intersection> out;
-  const auto& p = pl.points();
-  const auto& a = pl.arcs();
-  if (p.size() < 4) return out;
-  const piece_grid grid(pl, cell);
-  std::vector<std::size_t> seen;
-  for (std::size_t i = 0; i + 1 < p.size(); ++i) {
-    const Eigen::Vector2d lo = p[i].cwiseMin(p[i + 1]);
-    const Eigen::Vector2d hi = p[i].cwiseMax(p[i + 1]);
-    seen.clear();
-    grid.near(lo, hi, [&](std::size_t j) {
-      if (j <= i + 1) return;
-      if (std::find(seen.begin(), seen.end(), j) != seen.end()) return;
-      seen.push_back(j);
-      const Eigen::Vector2d r = p[i + 1] - p[i];
-      const Eigen::Vector2d s = p[j + 1] - p[j];
-      const double den = cross_z(r, s);
-      if (den == 0.0) return;
-      const Eigen::Vector2d q = p[j] - p[i];
-      const double t = cross_z(q, s) / den;
-      const double u = cross_z(q, r) / den;
-      if (t < 0 || t >= 1 || u < 0 || u >= 1) return;
-      intersection x;
-      x.a1 = a[i] + t * (a[i + 1] - a[i]);
-      x.a2 = a[j] + u * (a[j + 1] - a[j]);
-      x.x = p[i] + t * r;
-      x.sin_angle = std::abs(den) / (r.norm() * s.norm());
-      out.push_back(x);
-    });
-  }
-  std::sort(out.begin(), out.end(), [](const auto& l, const auto& r) { return l.a1 < r.a1; });
+  const auto xs = self_crossings(std::span<const Eigen::Vector2d>(pl.points()), cell);
+  out.reserve(xs.size());
+  for (const polyline_crossing& x : xs)
+    out.push_back({pl.arc_at({x.first_piece, x.first_t}), pl.arc_at({x.second_piece, x.second_t}),
+                   x.point, x.sin_angle});
   return out;
 }
 
@@ -263,7 +133,7 @@ struct rope_layout {
   /// The same rope traced from the other end.
   [[nodiscard]] rope_layout reversed() const {
     std::vector<Eigen::Vector2d> p(path.points().rbegin(), path.points().rend());
-    rope_layout r{polyline2(p), {}};
+    rope_layout r{path_through(p), {}};
     const double len = path.length();
     for (const auto& c : crossings) r.crossings.push_back({len - c.upper, len - c.lower});
     return r;
@@ -291,16 +161,16 @@ using layout_problem = std::optional<std::string>;
     if (a[i] < h || a[i] > len - h) continue;
     const Eigen::Vector2d d0 = (p[i] - l.path.at(a[i] - h)).normalized();
     const Eigen::Vector2d d1 = (l.path.at(a[i] + h) - p[i]).normalized();
-    const double turn = std::atan2(std::abs(cross_z(d0, d1)), d0.dot(d1));
+    const double turn = std::atan2(std::abs(cross2(d0, d1)), d0.dot(d1));
     if (turn > h / lim.min_bend_radius) return "bend too tight";
   }
   const double sin_min = std::sin(lim.min_angle_deg * std::numbers::pi / 180.0);
   std::vector<Eigen::Vector2d> xs;
   for (const auto& c : l.crossings) {
     const Eigen::Vector2d x = l.path.at(c.upper);
-    const Eigen::Vector2d tu = l.path.tangent(c.upper, h);
-    const Eigen::Vector2d tl = l.path.tangent(c.lower, h);
-    if (std::abs(cross_z(tu, tl)) < sin_min) return "crossing too shallow";
+    const Eigen::Vector2d tu = tangent(l.path, c.upper, h);
+    const Eigen::Vector2d tl = tangent(l.path, c.lower, h);
+    if (std::abs(cross2(tu, tl)) < sin_min) return "crossing too shallow";
     for (const auto& y : xs)
       if ((x - y).norm() < lim.separation) return "crossings too close";
     for (double s : {c.upper, c.lower})
@@ -310,11 +180,15 @@ using layout_problem = std::optional<std::string>;
   // Clearance between vertices far apart along the rope, except the two strands of a crossing.
   const double zone = lim.crossing_zone();
   const double nb = lim.neighbour_arc();
-  const piece_grid grid(l.path, lim.clearance);
+  Eigen::Vector2d lo = p.front(), hi = p.front();
+  for (const auto& q : p) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+  uniform_grid grid(lo, hi, lim.clearance);
+  for (std::size_t j = 0; j + 1 < p.size(); ++j)
+    grid.insert(j, p[j].cwiseMin(p[j + 1]), p[j].cwiseMax(p[j + 1]));
   const Eigen::Vector2d pad = Eigen::Vector2d::Constant(lim.clearance);
   for (std::size_t i = 0; i < p.size(); ++i) {
     bool bad = false;
-    grid.near(p[i] - pad, p[i] + pad, [&](std::size_t j) {
+    grid.for_each_in(p[i] - pad, p[i] + pad, [&](std::size_t j) {
       for (std::size_t k : {j, j + 1}) {
         if (bad || a[k] < a[i] + nb) continue;  // each pair once, neighbours skipped
         if ((p[k] - p[i]).norm() >= lim.clearance) continue;
@@ -369,13 +243,6 @@ using layout_problem = std::optional<std::string>;
     out.push_back(s * s * s * b0 + 3 * s * s * t * b1 + 3 * s * t * t * b2 + t * t * t * b3);
   }
   return out;
-}
-
-/// Length of a polyline given by its points.
-[[nodiscard]] inline double path_length(const std::vector<Eigen::Vector2d>& pts) {
-  double l = 0;
-  for (std::size_t i = 1; i < pts.size(); ++i) l += (pts[i] - pts[i - 1]).norm();
-  return l;
 }
 
 }  // namespace kpo::detail::demo
