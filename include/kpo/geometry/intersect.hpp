@@ -19,6 +19,14 @@ inline constexpr double parallel_tolerance = 1e-9;
   return a.x() * b.y() - a.y() * b.x();
 }
 
+namespace detail {
+// |u × v| > parallel_tolerance·|u|·|v| for den = u × v, squared (no square roots).
+[[nodiscard]] inline bool transversal(double den, const Eigen::Vector2d& u,
+                                      const Eigen::Vector2d& v) noexcept {
+  return den * den > parallel_tolerance * parallel_tolerance * u.squaredNorm() * v.squaredNorm();
+}
+}  // namespace detail
+
 /// Where two lines `a + t·u` and `b + s·v` meet: the parameters on each and the point.
 struct line_hit {
   double t = 0;  ///< parameter on the first line (or segment, then in [0, 1])
@@ -33,7 +41,7 @@ struct line_hit {
                                                                const Eigen::Vector2d& b,
                                                                const Eigen::Vector2d& v) noexcept {
   const double den = cross2(u, v);
-  if (!(std::abs(den) > parallel_tolerance * u.norm() * v.norm())) return std::nullopt;
+  if (!detail::transversal(den, u, v)) return std::nullopt;
   const Eigen::Vector2d d = b - a;
   const double t = cross2(d, v) / den;
   const double s = cross2(d, u) / den;
@@ -47,9 +55,16 @@ struct line_hit {
 [[nodiscard]] inline std::optional<line_hit> segment_intersection(
     const Eigen::Vector2d& p0, const Eigen::Vector2d& p1, const Eigen::Vector2d& q0,
     const Eigen::Vector2d& q1) noexcept {
-  const auto h = line_intersection(p0, p1 - p0, q0, q1 - q0);
-  if (!h || h->t < 0 || h->t >= 1 || h->s < 0 || h->s >= 1) return std::nullopt;
-  return h;
+  // `line_intersection`, leaving early: this is the inner loop of every crossing search.
+  const Eigen::Vector2d u = p1 - p0, v = q1 - q0;
+  const double den = cross2(u, v);
+  if (!detail::transversal(den, u, v)) return std::nullopt;
+  const Eigen::Vector2d d = q0 - p0;
+  const double t = cross2(d, v) / den;
+  if (!(t >= 0 && t < 1)) return std::nullopt;
+  const double s = cross2(d, u) / den;
+  if (!(s >= 0 && s < 1)) return std::nullopt;
+  return line_hit{t, s, p0 + t * u};
 }
 
 /// True when the segments are parallel (as `line_intersection` judges) and overlap along a
