@@ -268,7 +268,7 @@ enum class collinear_pieces : unsigned char {
 /// any further coordinate ignored), by `segment_intersection` (half-open on both pieces, so a
 /// crossing through a vertex is found once; parallel pieces, within `parallel_tolerance`, do
 /// not cross), sorted by (first_piece, first_t). Candidate pairs come from a `uniform_grid` of
-/// cell `cell` (≤ 0: the longest piece, widened so that there are at most about N cells).
+/// cell `cell` (≤ 0: the longest piece, widened so that there are at most about 4·N cells).
 /// Expected complexity O(N + C) for N vertices and C crossings when the curve does not pile up
 /// in a few cells. @throws invalid_input for collinear pieces under `collinear_pieces::reject`.
 template <class Point>
@@ -289,7 +289,7 @@ template <class Point>
   if (!(longest > 0)) return out;
   if (!(cell > 0)) {
     const Eigen::Vector2d ext = hi - lo;
-    cell = std::max(longest, std::sqrt(ext.x() * ext.y() / static_cast<double>(m)));
+    cell = std::max(longest, std::sqrt(ext.x() * ext.y() / (4.0 * static_cast<double>(m))));
   }
   uniform_grid grid(lo, hi, cell);
   for (std::size_t j = 0; j < m; ++j)
