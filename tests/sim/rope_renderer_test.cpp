@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "kpo/sim/rope_generator.hpp"
 #include "sim_checks.hpp"
 
 using Catch::Matchers::Contains;
