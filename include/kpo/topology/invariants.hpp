@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "kpo/topology/alexander.hpp"
@@ -16,6 +17,7 @@
 #include "kpo/topology/laurent.hpp"
 #include "kpo/topology/pdata.hpp"
 #include "kpo/topology/planar_map.hpp"
+#include "kpo/topology/simplify.hpp"
 
 namespace kpo {
 
@@ -39,18 +41,47 @@ struct knot_invariants {
   }
 };
 
-/// Invariants of a classical closed diagram: production Jones, Alexander, determinant and
-/// table lookup. Complexity: that of `jones` plus O(M⁴) for the Alexander polynomial.
-/// @throws invalid_input if the diagram is virtual.
-[[nodiscard]] inline knot_invariants invariants_of(const closed_diagram& d) {
+/// The most crossings a diagram may keep after its curls are removed for `invariants_of` to
+/// compute its polynomials. The Alexander determinant costs O(M⁵): 0.6 s at 100 crossings, 2.6 s
+/// at 130 (the dev build, -O1), so larger diagrams — far beyond any knot tied by hand and the
+/// knot table's 10 crossings — are refused by name (docs/limits.md).
+inline constexpr int invariants_max_crossings = 100;
+
+namespace detail {
+/// `remove_curls(d)`, refused by name if more than `invariants_max_crossings` remain.
+[[nodiscard]] inline closed_diagram simplified_for_invariants(const closed_diagram& d,
+                                                              const char* what) {
+  closed_diagram s = remove_curls(d);
+  if (s.crossings() > invariants_max_crossings)
+    raise<invalid_input>(std::string("invariants: the ") + what + " has " +
+                         std::to_string(s.crossings()) + " crossings after removing curls (" +
+                         std::to_string(d.crossings()) + " before), more than the limit of " +
+                         std::to_string(invariants_max_crossings) + " (docs/limits.md)");
+  return s;
+}
+
+[[nodiscard]] inline knot_invariants closure_invariants(const closed_diagram& d,
+                                                        const char* what) {
   knot_invariants k;
   k.crossings = d.crossings();
-  k.jones = jones(d);
-  k.alexander = alexander(d);
+  const closed_diagram s = simplified_for_invariants(d, what);
+  k.jones = jones(s);
+  k.alexander = alexander(s);
   const std::int64_t v = k.alexander.value_at(-1);
   k.determinant = v < 0 ? -v : v;
   k.candidates = lookup_knot(k.jones, k.alexander);
   return k;
+}
+}  // namespace detail
+
+/// Invariants of a classical closed diagram: production Jones, Alexander, determinant and
+/// table lookup, computed on the diagram with its curls removed (`remove_curls`; a curl
+/// changes neither polynomial). `crossings` is that of `d` itself. Complexity: O(N) plus that
+/// of `jones` and O(M⁵) for the Alexander polynomial of the simplified diagram.
+/// @throws invalid_input if the diagram is virtual, or keeps more than
+/// `invariants_max_crossings` crossings once simplified.
+[[nodiscard]] inline knot_invariants invariants_of(const closed_diagram& d) {
+  return detail::closure_invariants(d, "closed diagram");
 }
 
 /// Everything `kpo invariants` reports about a rope's state (SPEC §10).
@@ -69,18 +100,21 @@ struct rope_invariants {
   std::optional<knot_invariants> under;
 };
 
-/// Computes `rope_invariants` of a P-data with the production algorithms.
-/// @throws std::overflow_error / std::length_error only for diagrams far beyond practical
-/// sizes (see `kauffman_bracket`).
+/// Computes `rope_invariants` of a P-data with the production algorithms, each closure with
+/// its curls removed first (a rope of 1000 curls is the unknot, and quick).
+/// @throws invalid_input if a closure keeps more than `invariants_max_crossings` crossings
+/// once its curls are removed; std::overflow_error / std::length_error only for diagrams far
+/// beyond practical sizes (see `kauffman_bracket`).
 [[nodiscard]] inline rope_invariants invariants_of(const pdata& rope) {
   rope_invariants r;
   r.crossings = rope.crossings();
   r.writhe = rope.writhe();
   r.realisable = is_realisable(rope);
-  r.bracket_virtual = normalised_bracket(virtual_closure(rope));
+  r.bracket_virtual = normalised_bracket(
+      detail::simplified_for_invariants(virtual_closure(rope), "virtual closure"));
   if (r.realisable) {
-    r.over = invariants_of(over_closure(rope));
-    r.under = invariants_of(under_closure(rope));
+    r.over = detail::closure_invariants(over_closure(rope), "over closure");
+    r.under = detail::closure_invariants(under_closure(rope), "under closure");
   }
   return r;
 }

@@ -18,6 +18,7 @@
 
 #include "kpo/core/error.hpp"
 #include "kpo/topology/detail/columns.hpp"
+#include "kpo/topology/detail/printable.hpp"
 #include "kpo/topology/pdata.hpp"
 
 namespace kpo {
@@ -227,7 +228,7 @@ inline std::ostream& operator<<(std::ostream& os, const move& m) { return os << 
 /// whether the move fits a state is checked by `apply`.
 /// @throws invalid_move naming the offending token. Complexity: O(length).
 [[nodiscard]] inline move parse_move(std::string_view text) {
-  const std::string whole(text);
+  const std::string whole = detail::printable(text);
   const auto bad = [&](const std::string& why) -> void {
     detail::raise<invalid_move>("move '" + whole + "': " + why);
   };
@@ -251,20 +252,20 @@ inline std::ostream& operator<<(std::ostream& os, const move& m) { return os << 
   else if (kind == "Cs" || kind == "Ce")
     keys = {"s", "terminal", "sign"};
   else
-    bad("unknown kind '" + std::string(kind) + "' (expected R1, R2, R3, Cs or Ce)");
+    bad("unknown kind '" + detail::printable(kind) + "' (expected R1, R2, R3, Cs or Ce)");
   std::vector<std::string_view> values(keys.size());
   std::vector<bool> seen(keys.size(), false);
   for (std::size_t t = 1; t < tokens.size(); ++t) {
     const std::string_view tok = tokens[t];
     const std::size_t eq = tok.find('=');
     if (eq == std::string_view::npos || eq == 0 || eq + 1 == tok.size())
-      bad("'" + std::string(tok) + "' is not of the form key=value");
+      bad("'" + detail::printable(tok) + "' is not of the form key=value");
     const std::string_view key = tok.substr(0, eq);
     const auto it = std::find(keys.begin(), keys.end(), key);
     if (it == keys.end())
-      bad("unknown parameter '" + std::string(key) + "' for " + std::string(kind));
+      bad("unknown parameter '" + detail::printable(key) + "' for " + detail::printable(kind));
     const auto idx = static_cast<std::size_t>(it - keys.begin());
-    if (seen[idx]) bad("parameter '" + std::string(key) + "' given twice");
+    if (seen[idx]) bad("parameter '" + detail::printable(key) + "' given twice");
     seen[idx] = true;
     values[idx] = tok.substr(eq + 1);
   }
@@ -275,21 +276,21 @@ inline std::ostream& operator<<(std::ostream& os, const move& m) { return os << 
     const std::string_view s = values[idx];
     const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
     if (ec != std::errc{} || ptr != s.data() + s.size())
-      bad(std::string(keys[idx]) + "='" + std::string(s) + "' is not an integer");
+      bad(std::string(keys[idx]) + "='" + detail::printable(s) + "' is not an integer");
     return v;
   };
   const auto choice = [&](std::size_t idx, std::string_view a, std::string_view b) {
     if (values[idx] == a) return false;
     if (values[idx] == b) return true;
     bad(std::string(keys[idx]) + " must be " + std::string(a) + " or " + std::string(b) +
-        ", got '" + std::string(values[idx]) + "'");
+        ", got '" + detail::printable(values[idx]) + "'");
     return false;
   };
   const auto sign = [&](std::size_t idx) {
     const std::string_view s = values[idx];
     if (s == "+" || s == "+1") return 1;
     if (s == "-" || s == "-1") return -1;
-    bad("sign must be + or -, got '" + std::string(s) + "'");
+    bad("sign must be + or -, got '" + detail::printable(s) + "'");
     return 0;
   };
   const auto lvl = [](bool second) { return second ? level::lower : level::upper; };

@@ -16,6 +16,7 @@
 
 #include "kpo/core/assert.hpp"
 #include "kpo/core/error.hpp"
+#include "kpo/topology/detail/printable.hpp"
 
 namespace kpo {
 
@@ -38,6 +39,12 @@ enum class level : std::uint8_t { upper = 0, lower = 1 };
 /// Sign (+1 or −1) encoded by a cross attribute in 1..4.
 [[nodiscard]] constexpr int attr_sign(int attr) noexcept { return attr >= 3 ? 1 : -1; }
 
+/// The most columns (passages) a P-data read from input may have: 2^20, i.e. 524 288
+/// crossings — far beyond any rope on a table, small enough that reading, validating and the
+/// O(n) algorithms stay quick. `parse` and `from_columns` refuse more by name before
+/// allocating for them (docs/limits.md).
+inline constexpr int pdata_max_columns = 1 << 20;
+
 /// The P-data of a rope with m crossings: n = 2m passages numbered 1..n from the start
 /// terminal; column p holds (p, σ(p), attr(p)).
 ///
@@ -59,6 +66,7 @@ class pdata {
     if (sigma.size() != attr.size())
       detail::raise<invalid_pdata>("P-data: sigma row has " + std::to_string(sigma.size()) +
                                    " columns but attr row has " + std::to_string(attr.size()));
+    check_size(sigma.size());
     pdata p;
     p.sigma_.assign(sigma.begin(), sigma.end());
     p.attr_.reserve(attr.size());
@@ -116,7 +124,8 @@ class pdata {
         if (ec != std::errc{} || ptr != tok.data() + tok.size())
           detail::raise<invalid_pdata>("P-data row " + std::to_string(rows.size()) +
                                        ", column " + std::to_string(row.size() + 1) + ": '" +
-                                       std::string(tok) + "' is not an integer");
+                                       detail::printable(tok) + "' is not an integer");
+        if (row.size() == static_cast<std::size_t>(pdata_max_columns)) check_size(row.size() + 1);
         row.push_back(value);
         pos = line.find_first_not_of(" \t\r", end);
         if (pos == std::string_view::npos) break;
@@ -228,6 +237,14 @@ class pdata {
   }
 
   friend bool operator==(const pdata&, const pdata&) = default;
+
+ /// Throws invalid_pdata if n columns are more than `pdata_max_columns`.
+  static void check_size(std::size_t n) {
+    if (n > static_cast<std::size_t>(pdata_max_columns))
+      detail::raise<invalid_pdata>("P-data: " + std::to_string(n) +
+                                   " columns are more than the limit of " +
+                                   std::to_string(pdata_max_columns) + " (docs/limits.md)");
+  }
 
  private:
   void validate() const {
