@@ -111,7 +111,8 @@ TEST_CASE("A plan read from a file must hang together", "[planning][io][error]")
   SECTION("a knot that is not the last state's") {
     nlohmann::json j = good;
     j["knot"]["jones"] = nlohmann::json::parse(R"({"0": 1})");
-    CHECK_THROWS_WITH(kpo::plan_from_json(j), Catch::Contains("Jones polynomial"));
+    CHECK_THROWS_WITH(kpo::plan_from_json(j, {.verify_knot = true}),
+                      Catch::Contains("Jones polynomial"));
   }
   SECTION("a missing field") {
     nlohmann::json j = good;

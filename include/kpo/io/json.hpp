@@ -6,8 +6,11 @@
 /// are nlohmann's ADL hooks, so `nlohmann::json j = cam;` and `j.get<kpo::kdata>()` work.
 #pragma once
 
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -17,12 +20,27 @@
 #include "kpo/core/error.hpp"
 #include "kpo/geometry/kdata.hpp"
 #include "kpo/geometry/kdata_ops.hpp"
+#include "kpo/topology/detail/printable.hpp"
 #include "kpo/topology/pdata.hpp"
 #include "kpo/vision/camera.hpp"
 
 namespace kpo {
 
+/// Limits of the JSON readers (docs/limits.md), checked before anything is built from the
+/// input: a JSON file of at most 64 MiB; a K-data of at most `pdata_max_columns` + 2 points
+/// and a segment's chain (and direction list) of at most 2^22 points.
+inline constexpr std::uint64_t json_max_file_bytes = std::uint64_t{1} << 26;
+inline constexpr std::size_t kdata_max_chain_points = std::size_t{1} << 22;
+
 namespace detail {
+
+// A JSON value quoted for an error message, every byte outside printable ASCII escaped
+// (docs/limits.md): a string's own bytes in quotes, anything else as nlohmann writes it (with
+// invalid UTF-8 replaced, so that dumping cannot throw).
+inline std::string json_quote(const nlohmann::json& v) {
+  if (v.is_string()) return "\"" + printable(v.get_ref<const std::string&>()) + "\"";
+  return printable(v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+}
 
 // Field access with kpo errors: E is the error type, `where` the path of the object ("camera",
 // "K-data points[3]") so that every message names the offending field.
@@ -75,17 +93,24 @@ inline const char* kind_name(point_kind k) noexcept {
   return "?";
 }
 
-// Re-throws a kpo error with the file name in front, keeping its dynamic type.
+// Re-throws a kpo error with the file name in front, keeping its dynamic type; a foreign
+// exception from nlohmann (a value of an unexpected type deep inside) becomes an
+// invalid_input naming the file.
 template <class F>
 auto with_file(const std::string& path, F&& f) -> decltype(f()) {
+  const std::string name = "'" + printable(path, 4096) + "': ";
   try {
     return f();
   } catch (const invalid_pdata& e) {
-    raise<invalid_pdata>("'" + path + "': " + e.what());
+    raise<invalid_pdata>(name + e.what());
+  } catch (const invalid_move& e) {
+    raise<invalid_move>(name + e.what());
   } catch (const invalid_image& e) {
-    raise<invalid_image>("'" + path + "': " + e.what());
+    raise<invalid_image>(name + e.what());
   } catch (const invalid_input& e) {
-    raise<invalid_input>("'" + path + "': " + e.what());
+    raise<invalid_input>(name + e.what());
+  } catch (const nlohmann::json::exception& e) {
+    raise<invalid_input>(name + printable(e.what(), 400));
   }
 }
 
@@ -162,6 +187,7 @@ inline pdata pdata_from_json(const nlohmann::json& j) {
   const auto row = [&](const char* key) {
     const auto& v = detail::json_field<invalid_pdata>(j, w, key);
     if (!v.is_array()) detail::raise<invalid_pdata>(w + ": field \"" + key + "\" is not an array");
+    pdata::check_size(v.size());
     std::vector<int> out;
     out.reserve(v.size());
     for (std::size_t i = 0; i < v.size(); ++i)
@@ -213,6 +239,11 @@ inline kdata kdata_from_json(const nlohmann::json& j) {
   const auto& segs = detail::json_field<E>(j, w, "segments");
   if (!pts.is_array()) detail::raise<E>(w + ": field \"points\" is not an array");
   if (!segs.is_array()) detail::raise<E>(w + ": field \"segments\" is not an array");
+  const std::size_t max_points = static_cast<std::size_t>(pdata_max_columns) + 2;
+  if (pts.size() > max_points || segs.size() > max_points)
+    detail::raise<E>(w + ": " + std::to_string(pts.size()) + " points and " +
+                     std::to_string(segs.size()) + " segments, more than the limit of " +
+                     std::to_string(max_points) + " (docs/limits.md)");
   kdata k;
   k.points.reserve(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -232,7 +263,7 @@ inline kdata kdata_from_json(const nlohmann::json& j) {
       detail::raise<E>(pw +
                        " field \"kind\": expected \"start\", \"end\", \"upper\" or "
                        "\"lower\", got " +
-                       kind.dump());
+                       detail::json_quote(kind));
     p.table =
         detail::json_vec2<E>(detail::json_field<E>(pts[i], pw, "table"), pw + " field \"table\"");
     p.pixel =
@@ -251,6 +282,10 @@ inline kdata kdata_from_json(const nlohmann::json& j) {
     const auto list = [&](const char* key, std::vector<Eigen::Vector2d>& out) {
       const auto& v = detail::json_field<E>(segs[i], sw, key);
       if (!v.is_array()) detail::raise<E>(sw + " field \"" + key + "\" is not an array");
+      if (v.size() > kdata_max_chain_points)
+        detail::raise<E>(sw + " field \"" + key + "\": " + std::to_string(v.size()) +
+                         " points, more than the limit of " +
+                         std::to_string(kdata_max_chain_points) + " (docs/limits.md)");
       out.reserve(v.size());
       for (std::size_t c = 0; c < v.size(); ++c)
         out.push_back(
@@ -269,16 +304,46 @@ inline void from_json(const nlohmann::json& j, kdata& k) { k = kdata_from_json(j
 
 // --- files --------------------------------------------------------------------------------------
 
-/// Parses a JSON file.
-/// @throws invalid_input naming the file: cannot open, or the parser's message (with the byte
-/// position) for malformed JSON.
+namespace detail {
+/// The bytes of a file, at most `max_bytes` of them. Never lets a stream exception out: a
+/// directory, an unreadable or an over-long file is an invalid_input naming the file.
+inline std::string read_text_file(const std::string& path, std::uint64_t max_bytes) {
+  const std::string name = "'" + printable(path, 4096) + "'";
+  errno = 0;
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) raise<invalid_input>(name + ": cannot open (" + std::strerror(errno) + ")");
+  std::string bytes;
+  char buf[65536];
+  std::size_t n = 0;
+  bool too_long = false;
+  errno = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
+    if (bytes.size() + n > max_bytes) {
+      too_long = true;
+      break;
+    }
+    bytes.append(buf, n);
+  }
+  const int err = std::ferror(f) != 0 ? (errno != 0 ? errno : EIO) : 0;
+  std::fclose(f);
+  if (err != 0) raise<invalid_input>(name + ": read error (" + std::strerror(err) + ")");
+  if (too_long)
+    raise<invalid_input>(name + ": longer than the limit of " + std::to_string(max_bytes) +
+                         " bytes (docs/limits.md)");
+  return bytes;
+}
+}  // namespace detail
+
+/// Parses a JSON file of at most `json_max_file_bytes`.
+/// @throws invalid_input naming the file: cannot open or read (a directory, say), too long,
+/// or the parser's message (with the byte position) for malformed JSON.
 [[nodiscard]] inline nlohmann::json read_json_file(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) detail::raise<invalid_input>("'" + path + "': cannot open");
+  const std::string bytes = detail::read_text_file(path, json_max_file_bytes);
   try {
-    return nlohmann::json::parse(f);
+    return nlohmann::json::parse(bytes);
   } catch (const nlohmann::json::exception& e) {
-    detail::raise<invalid_input>("'" + path + "': malformed JSON: " + e.what());
+    detail::raise<invalid_input>("'" + detail::printable(path, 4096) +
+                                 "': malformed JSON: " + detail::printable(e.what(), 400));
   }
 }
 

@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,10 @@
 #include "kpo/planning/plan.hpp"
 
 namespace kpo {
+
+/// The largest |exponent| of a polynomial in a plan's `knot` (docs/limits.md): a knot of 100
+/// crossings has Jones exponents within ±100 and Alexander within ±50.
+inline constexpr int plan_max_exponent = 10000;
 
 namespace detail {
 
@@ -81,9 +86,17 @@ inline laurent poly_from_json(const nlohmann::json& j, const std::string& what) 
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != k.size() || k.empty())
-      raise<invalid_input>(what + ": exponent \"" + k + "\" is not an integer");
-    if (!v.is_number_integer()) raise<invalid_input>(what + "[\"" + k + "\"]: expected an integer");
+    // Canonical decimal only ("07" and "+7" would be a second key for t^7).
+    if (used != k.size() || k.empty() || std::to_string(e) != k)
+      raise<invalid_input>(what + ": exponent \"" + printable(k) + "\" is not an integer");
+    // Polynomials are stored densely: a bounded exponent keeps {"-2000000000": 1,
+    // "2000000000": 1} from asking for 4·10^9 coefficients (docs/limits.md).
+    if (e < -plan_max_exponent || e > plan_max_exponent)
+      raise<invalid_input>(what + ": exponent " + k + " is beyond the limit of ±" +
+                           std::to_string(plan_max_exponent) + " (docs/limits.md)");
+    if (!v.is_number_integer() ||
+        (v.is_number_unsigned() && v.get<std::uint64_t>() > 9223372036854775807u))
+      raise<invalid_input>(what + "[\"" + k + "\"]: expected an integer (64-bit)");
     terms.emplace_back(e, v.get<laurent::coefficient>());
   }
   return laurent::from_terms(terms);
@@ -92,6 +105,27 @@ inline laurent poly_from_json(const nlohmann::json& j, const std::string& what) 
 inline const nlohmann::json& plan_field(const nlohmann::json& j, const std::string& where,
                                         const char* key) {
   return json_field<invalid_input>(j, where, key);
+}
+
+// A knot summary as written ({"name", "mirror", "jones", "alexander", "determinant"}); name and
+// mirror may be null or absent.
+inline knot_summary knot_from_json(const nlohmann::json& kj, const std::string& w) {
+  knot_summary k;
+  k.jones = poly_from_json(plan_field(kj, w, "jones"), w + " jones");
+  k.alexander = poly_from_json(plan_field(kj, w, "alexander"), w + " alexander");
+  const auto& d = plan_field(kj, w, "determinant");
+  if (!d.is_number_integer() || d.get<std::int64_t>() < 0)
+    raise<invalid_input>(w + " determinant: expected a non-negative integer");
+  k.determinant = d.get<std::int64_t>();
+  if (const auto it = kj.find("name"); it != kj.end() && !it->is_null()) {
+    if (!it->is_string()) raise<invalid_input>(w + " name: expected a string or null");
+    k.name = it->get<std::string>();
+  }
+  if (const auto it = kj.find("mirror"); it != kj.end() && !it->is_null()) {
+    if (!it->is_boolean()) raise<invalid_input>(w + " mirror: expected true, false or null");
+    k.mirror = it->get<bool>();
+  }
+  return k;
 }
 
 }  // namespace detail
@@ -121,7 +155,7 @@ inline const nlohmann::json& plan_field(const nlohmann::json& j, const std::stri
     c.terminal = rope_terminal::end;
   else
     detail::raise<invalid_input>(
-        where + " field \"terminal\": expected \"start\" or \"end\", got " + t.dump());
+        where + " field \"terminal\": expected \"start\" or \"end\", got " + detail::json_quote(t));
   c.segment = detail::json_int<invalid_input>(plan_field(j, where, "segment"),
                                               where + " field \"segment\"");
   c.position = detail::json_number<invalid_input>(plan_field(j, where, "position"),
@@ -133,7 +167,8 @@ inline const nlohmann::json& plan_field(const nlohmann::json& j, const std::stri
     c.direction = level::lower;
   else
     detail::raise<invalid_input>(
-        where + " field \"direction\": expected \"over\" or \"under\", got " + d.dump());
+        where + " field \"direction\": expected \"over\" or \"under\", got " +
+        detail::json_quote(d));
   c.argument = detail::json_number<invalid_input>(plan_field(j, where, "argument"),
                                                   where + " field \"argument\"");
   c.length = detail::json_number<invalid_input>(plan_field(j, where, "length"),
@@ -177,17 +212,36 @@ inline const nlohmann::json& plan_field(const nlohmann::json& j, const std::stri
   return j;
 }
 
+/// The most states a plan read from JSON may have (docs/limits.md); a step may list at most
+/// `plan_max_moves_per_step` moves.
+inline constexpr std::size_t plan_max_states = 100000;
+inline constexpr std::size_t plan_max_moves_per_step = 1000;
+
+/// What `plan_from_json` does beyond reading and `validate_plan`.
+struct plan_read_options {
+  /// Compute the last state's over-closure knot (`over_closure_knot`): check a given `knot`
+  /// against it (every field) and fill it in when absent. Off by default — reading computes
+  /// nothing it was not asked for, and the invariants of a large state are costly (and
+  /// limited, see `invariants_max_crossings`).
+  bool verify_knot = false;
+};
+
 /// Parses the JSON form of a plan and checks it (`validate_plan`): every move explains its
-/// step, each K-data's P-data is its state's, and a given `knot` is the last state's
-/// over-closure knot (recomputed when absent).
-/// @throws invalid_input (or `invalid_pdata`, `invalid_move`) naming the field, step or state.
-[[nodiscard]] inline plan plan_from_json(const nlohmann::json& j) {
+/// step and each K-data's P-data is its state's. The `knot` is taken as written (absent or
+/// null: none); `options.verify_knot` recomputes it.
+/// @throws invalid_input (or `invalid_pdata`, `invalid_move`) naming the field, step or state,
+/// or a size beyond `plan_max_states` / `plan_max_moves_per_step`.
+[[nodiscard]] inline plan plan_from_json(const nlohmann::json& j, plan_read_options options = {}) {
   using detail::plan_field;
   const std::string w = "plan JSON";
   const auto& states = plan_field(j, w, "states");
   const auto& steps = plan_field(j, w, "steps");
   if (!states.is_array()) detail::raise<invalid_input>(w + ": field \"states\" is not an array");
   if (!steps.is_array()) detail::raise<invalid_input>(w + ": field \"steps\" is not an array");
+  if (states.size() > plan_max_states || steps.size() > plan_max_states)
+    detail::raise<invalid_input>(w + ": " + std::to_string(states.size()) + " states and " +
+                                 std::to_string(steps.size()) + " steps, more than the limit of " +
+                                 std::to_string(plan_max_states) + " (docs/limits.md)");
   plan p;
   for (std::size_t i = 0; i < states.size(); ++i) {
     plan_state s;
@@ -203,6 +257,10 @@ inline const nlohmann::json& plan_field(const nlohmann::json& j, const std::stri
     const std::string sw = w + " steps[" + std::to_string(i) + "]";
     const auto& moves = plan_field(steps[i], sw, "moves");
     if (!moves.is_array()) detail::raise<invalid_input>(sw + ": field \"moves\" is not an array");
+    if (moves.size() > plan_max_moves_per_step)
+      detail::raise<invalid_input>(sw + ": " + std::to_string(moves.size()) +
+                                   " moves, more than the limit of " +
+                                   std::to_string(plan_max_moves_per_step) + " (docs/limits.md)");
     plan_step st;
     for (std::size_t m = 0; m < moves.size(); ++m) {
       if (!moves[m].is_string())
@@ -242,16 +300,22 @@ inline const nlohmann::json& plan_field(const nlohmann::json& j, const std::stri
     }
   }
   validate_plan(p);
-  if (!p.states.empty()) p.knot = over_closure_knot(p.states.back().p);
-  if (j.contains("knot") && !j["knot"].is_null() && p.knot) {
-    const auto& kj = j["knot"];
-    const laurent jones =
-        detail::poly_from_json(plan_field(kj, w + " knot", "jones"), w + " knot jones");
-    if (jones != p.knot->jones)
+  if (j.contains("knot") && !j["knot"].is_null())
+    p.knot = detail::knot_from_json(j["knot"], w + " knot");
+  if (options.verify_knot && !p.states.empty()) {
+    const std::optional<knot_summary> actual = over_closure_knot(p.states.back().p);
+    if (p.knot && !actual)
+      detail::raise<invalid_input>(w + ": a knot is given but the last state is not realisable");
+    if (p.knot && actual && p.knot->jones != actual->jones)
       detail::raise<invalid_input>(w +
                                    ": the knot's Jones polynomial is not that of the last "
                                    "state's over-closure (" +
-                                   p.knot->jones.to_string() + ")");
+                                   actual->jones.to_string() + ")");
+    if (p.knot && actual && *p.knot != *actual)
+      detail::raise<invalid_input>(w +
+                                   ": the knot (Alexander polynomial, determinant, name or "
+                                   "mirror) is not that of the last state's over-closure");
+    p.knot = actual;
   }
   return p;
 }
@@ -265,10 +329,11 @@ inline void write_plan(const std::string& path, const plan& p, bool with_kdata =
   if (!f) detail::raise<invalid_input>("cannot write '" + path + "'");
 }
 
-/// Reads a plan file written by `write_plan` (or by `kpo plan --json`).
+/// Reads a plan file written by `write_plan` (or by `kpo plan --json`); see `plan_from_json`.
 /// @throws invalid_input naming the file and what is wrong.
-[[nodiscard]] inline plan read_plan(const std::string& path) {
-  return plan_from_json(read_json_file(path));
+[[nodiscard]] inline plan read_plan(const std::string& path, plan_read_options options = {}) {
+  const nlohmann::json j = read_json_file(path);
+  return detail::with_file(path, [&] { return plan_from_json(j, options); });
 }
 
 }  // namespace kpo

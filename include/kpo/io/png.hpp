@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "kpo/core/error.hpp"
+#include "kpo/topology/detail/printable.hpp"
 #include "kpo/vision/frame.hpp"
 #include "kpo/vision/image.hpp"
 
@@ -83,6 +84,7 @@ struct png_header {
   int bit_depth = 0;  // 8 or 16 after the transforms below
   int channels = 0;   // 1 or 3 after the transforms below
   std::size_t rowbytes = 0;
+  int file_bits_per_pixel = 0;  // as stored in the file, before the transforms
 };
 
 // Reads the header and sets up the transforms: palette → RGB, grey < 8 bit → 8 bit, alpha
@@ -93,6 +95,14 @@ struct png_header {
   png_read_info(png, info);
   const int color = png_get_color_type(png, info);
   const int depth = png_get_bit_depth(png, info);
+  h->file_bits_per_pixel = depth * png_get_channels(png, info);
+  h->width = png_get_image_width(png, info);
+  h->height = png_get_image_height(png, info);
+  // Nothing below allocates per pixel, but libpng's own row buffers do: refuse huge headers
+  // here already (png_decode names them with the file).
+  if (std::int64_t{h->width} > max_image_side || std::int64_t{h->height} > max_image_side ||
+      std::int64_t{h->width} * std::int64_t{h->height} > max_image_pixels)
+    return true;
   if (color == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
   if (color == PNG_COLOR_TYPE_GRAY && depth < 8) png_set_expand_gray_1_2_4_to_8(png);
   if ((color & PNG_COLOR_MASK_ALPHA) != 0) png_set_strip_alpha(png);
@@ -147,8 +157,12 @@ struct png_decoded {
 };
 
 [[noreturn]] inline void png_fail(const std::string& name, const std::string& what) {
-  raise<invalid_image>("PNG '" + name + "': " + what);
+  raise<invalid_image>("PNG '" + printable(name, 4096) + "': " + what);
 }
+
+// Deflate cannot expand data by more than 1032:1 (one 258-byte match per two bits at best), so
+// a file of `file_bytes` bytes holds at most about 1032·file_bytes bytes of image data.
+inline constexpr std::uint64_t deflate_max_ratio = 1032;
 
 inline png_decoded png_decode(std::span<const std::uint8_t> bytes, const std::string& name) {
   if (bytes.size() < 8 || png_sig_cmp(bytes.data(), 0, 8) != 0)
@@ -161,13 +175,27 @@ inline png_decoded png_decode(std::span<const std::uint8_t> bytes, const std::st
   g.info = png_create_info_struct(g.png);
   if (!g.info) png_fail(name, "libpng could not allocate a reader");
   png_set_read_fn(g.png, &io, png_read_fn);
+  // libpng's own cap on a side (1000000 by default) is above ours; ours is checked below.
+  png_set_user_limits(g.png, 0x7fffffffu, 0x7fffffffu);
   png_header h;
-  if (!png_read_header(g.png, g.info, &h)) png_fail(name, std::string("libpng: ") + io.message);
+  if (!png_read_header(g.png, g.info, &h))
+    png_fail(name, std::string("libpng: ") + printable(io.message));
+  const std::string claimed = "its header claims " + std::to_string(h.width) + "x" +
+                              std::to_string(h.height) + " pixels";
+  const auto w64 = std::int64_t{h.width}, h64 = std::int64_t{h.height};
+  if (w64 > max_image_side || h64 > max_image_side || w64 * h64 > max_image_pixels)
+    png_fail(name, claimed + " (" + std::to_string(w64 * h64) + "), more than the limit of " +
+                       std::to_string(max_image_pixels) + " pixels in total and " +
+                       std::to_string(max_image_side) + " a side (docs/limits.md)");
+  const std::uint64_t raw_bytes = (static_cast<std::uint64_t>(w64) *
+                                       static_cast<std::uint64_t>(h.file_bits_per_pixel) +
+                                   7) / 8 * static_cast<std::uint64_t>(h64);
+  if (raw_bytes / deflate_max_ratio > bytes.size())
+    png_fail(name, claimed + ", " + std::to_string(raw_bytes) + " bytes of samples, which " +
+                       std::to_string(bytes.size()) +
+                       " bytes of file cannot hold (deflate packs at most 1032:1)");
   if (h.channels != 1 && h.channels != 3)
     png_fail(name, "unsupported layout with " + std::to_string(h.channels) + " channels");
-  if (h.width > 1u << 20 || h.height > 1u << 20)
-    png_fail(name, "image of " + std::to_string(h.width) + "x" + std::to_string(h.height) +
-                       " pixels is too large");
   const int w = static_cast<int>(h.width), ht = static_cast<int>(h.height);
   png_decoded out;
   std::vector<png_bytep> rows(h.height);
@@ -183,7 +211,7 @@ inline png_decoded png_decode(std::span<const std::uint8_t> bytes, const std::st
                                static_cast<std::size_t>(h.bit_depth / 8),
              "libpng row size does not match the image");
   if (!png_read_rows(g.png, g.info, rows.data()))
-    png_fail(name, std::string("libpng: ") + io.message);
+    png_fail(name, claimed + "; libpng: " + printable(io.message));
   return out;
 }
 

@@ -15,6 +15,17 @@
 
 namespace kpo {
 
+/// The physical range a camera's scales must lie in (docs/limits.md): `meters_per_pixel` from
+/// 1 µm to 1 m per pixel (a microscope to a camera looking at a field from far away), and
+/// `height_scale` from 1 nm to 1 m per unit of the height image. Values outside (5e-324, 1e308)
+/// come from broken files and would only fail later with misleading K-data messages.
+inline constexpr double camera_min_meters_per_pixel = 1e-6;
+inline constexpr double camera_max_meters_per_pixel = 1.0;
+inline constexpr double camera_min_height_scale = 1e-9;
+inline constexpr double camera_max_height_scale = 1.0;
+/// The largest |coordinate| of the camera's origin on the table, in metres (1000 km).
+inline constexpr double camera_max_origin = 1e6;
+
 /// The camera model of SPEC §2. Table frame: x, y on the table, z up towards the camera, in
 /// metres. Pixel (u, v): u to the right, v down; integer (u, v) is the centre of pixel (u, v).
 ///
@@ -34,8 +45,9 @@ class camera {
 
   /// The orthographic camera `x = origin_x + s·u`, `y = origin_y − s·v`, heights in units of
   /// `height_scale` metres.
-  /// @throws invalid_image if s or height_scale is not a positive finite number or the origin is
-  /// not finite.
+  /// @throws invalid_image if s or height_scale is not a positive finite number in its range
+  /// (`camera_min_meters_per_pixel` …), or the origin is not finite or beyond
+  /// `camera_max_origin`.
   camera(double meters_per_pixel, const Eigen::Vector2d& origin, double height_scale)
       : s_(meters_per_pixel), origin_(origin), height_scale_(height_scale) {
     validate();
@@ -152,12 +164,26 @@ class camera {
           "camera: meters_per_pixel must be a positive finite number, "
           "got " +
           number(s_));
+    if (!(s_ >= camera_min_meters_per_pixel && s_ <= camera_max_meters_per_pixel))
+      detail::raise<invalid_image>("camera: meters_per_pixel " + number(s_) +
+                                   " is outside the physical range " +
+                                   number(camera_min_meters_per_pixel) + " .. " +
+                                   number(camera_max_meters_per_pixel) + " m per pixel");
     if (!origin_.allFinite())
       detail::raise<invalid_image>("camera: origin must be finite, got (" + number(origin_.x()) +
                                    ", " + number(origin_.y()) + ")");
+    if (!(origin_.cwiseAbs().maxCoeff() <= camera_max_origin))
+      detail::raise<invalid_image>("camera: origin (" + number(origin_.x()) + ", " +
+                                   number(origin_.y()) + ") is farther than " +
+                                   number(camera_max_origin) + " m from the table's origin");
     if (!(std::isfinite(height_scale_) && height_scale_ > 0.0))
       detail::raise<invalid_image>("camera: height_scale must be a positive finite number, got " +
                                    number(height_scale_));
+    if (!(height_scale_ >= camera_min_height_scale && height_scale_ <= camera_max_height_scale))
+      detail::raise<invalid_image>("camera: height_scale " + number(height_scale_) +
+                                   " is outside the physical range " +
+                                   number(camera_min_height_scale) + " .. " +
+                                   number(camera_max_height_scale) + " m per unit");
   }
 
   static Eigen::Vector2d dehomogenise(const Eigen::Vector3d& q, const char* what,

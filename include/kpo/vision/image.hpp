@@ -14,6 +14,28 @@
 
 namespace kpo {
 
+/// The most pixels (width × height) an owning `image` may hold: 2^26 = 67 108 864, e.g.
+/// 8192 × 8192 — a 3-channel 8-bit image of that size is 192 MiB. Input that asks for more (a
+/// PNG header, an image shape read from a file) is refused by name before anything is
+/// allocated; see docs/limits.md.
+inline constexpr std::int64_t max_image_pixels = std::int64_t{1} << 26;
+
+/// The longest side an image may have, in pixels: 2^20.
+inline constexpr int max_image_side = 1 << 20;
+
+namespace detail {
+/// Throws invalid_image (naming `what`) if a width × height image would break the limits
+/// `max_image_side` and `max_image_pixels`; checked before allocating.
+inline void check_image_shape(std::int64_t width, std::int64_t height, const std::string& what) {
+  if (width > max_image_side || height > max_image_side || width * height > max_image_pixels)
+    raise<invalid_image>(what + ": " + std::to_string(width) + "x" + std::to_string(height) +
+                         " pixels (" + std::to_string(width * height) +
+                         ") is more than the limit of " + std::to_string(max_image_side) +
+                         " pixels a side and " + std::to_string(max_image_pixels) +
+                         " pixels in total");
+}
+}  // namespace detail
+
 /// A non-owning view of a 2-D image of `T` (8-bit `std::uint8_t`, 16-bit `std::uint16_t`, or
 /// `const` versions of them for read-only access): `width` × `height` pixels of `channels`
 /// interleaved samples, rows `stride` *elements* apart (stride ≥ width·channels; an OpenCV
@@ -100,12 +122,14 @@ class image {
 
   image() = default;
   /// A `width` × `height` image of `channels` samples, every sample `fill`.
-  /// @throws invalid_image for a negative size or channels not in 1..4.
+  /// @throws invalid_image for a negative size, channels not in 1..4, or more pixels than
+  /// `max_image_pixels` (or a side longer than `max_image_side`).
   image(int width, int height, int channels = 1, T fill = T{})
       : width_(width), height_(height), channels_(channels) {
     if (width < 0 || height < 0 || channels < 1 || channels > 4)
       detail::raise<invalid_image>("image: bad shape " + std::to_string(width) + "x" +
                                    std::to_string(height) + "x" + std::to_string(channels));
+    detail::check_image_shape(width, height, "image");
     data_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) *
                      static_cast<std::size_t>(channels),
                  fill);
