@@ -35,7 +35,8 @@ std::optional<std::vector<double>> take_values(std::vector<std::string>& args,
       throw kpo::tool::usage_error(name + " needs " + std::to_string(n) + " numbers");
     std::vector<double> v;
     for (std::size_t k = 1; k <= n; ++k)
-      v.push_back(kpo::tool::parse_double(args[i + k], name + " value " + std::to_string(k)));
+      v.push_back(kpo::tool::parse_double(
+          args[i + k], name + (name == "--seed" ? " joint " : " value ") + std::to_string(k)));
     args.erase(args.begin() + static_cast<std::ptrdiff_t>(i),
                args.begin() + static_cast<std::ptrdiff_t>(i + n + 1));
     return v;

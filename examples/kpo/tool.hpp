@@ -4,6 +4,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -16,6 +20,7 @@
 #include <vector>
 
 #include "kpo/core/error.hpp"
+#include "kpo/topology/detail/printable.hpp"
 
 namespace kpo::tool {
 
@@ -59,12 +64,40 @@ struct registrar {
   }
 };
 
-/// Reads a whole file, or standard input for "-". @throws usage_error if it cannot be read.
+/// The longest input file the tool reads (docs/limits.md): 256 MiB.
+inline constexpr std::size_t max_input_bytes = std::size_t{1} << 28;
+
+/// Reads a whole file, or standard input for "-", of at most `max_input_bytes`.
+/// @throws usage_error naming the file if it cannot be opened or read (a directory, say) or is
+/// too long — never a stream exception.
 inline std::string read_input(const std::string& path, std::istream& in) {
-  if (path == "-") return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw usage_error("cannot open '" + path + "'");
-  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+  std::string bytes;
+  char buf[65536];
+  if (path == "-") {
+    while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+      bytes.append(buf, static_cast<std::size_t>(in.gcount()));
+      if (bytes.size() > max_input_bytes)
+        throw usage_error("standard input is longer than the limit of " +
+                          std::to_string(max_input_bytes) + " bytes");
+    }
+    if (in.bad()) throw usage_error("cannot read standard input");
+    return bytes;
+  }
+  const std::string name = "'" + kpo::detail::printable(path, 4096) + "'";
+  errno = 0;
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw usage_error("cannot open " + name + " (" + std::strerror(errno) + ")");
+  std::size_t n = 0;
+  errno = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0 && bytes.size() <= max_input_bytes)
+    bytes.append(buf, n);
+  const int err = std::ferror(f) != 0 ? (errno != 0 ? errno : EIO) : 0;
+  std::fclose(f);
+  if (err != 0) throw usage_error("cannot read " + name + " (" + std::strerror(err) + ")");
+  if (bytes.size() > max_input_bytes)
+    throw usage_error(name + " is longer than the limit of " + std::to_string(max_input_bytes) +
+                      " bytes");
+  return bytes;
 }
 
 /// Removes a boolean flag such as `--json` from `args`; true if it was present.
@@ -88,7 +121,8 @@ inline std::optional<std::string> take_option(std::vector<std::string>& args,
   return std::nullopt;
 }
 
-/// Parses a floating-point argument. @throws usage_error naming `what`.
+/// Parses a finite floating-point argument (`nan`, `inf` and out-of-range values are refused).
+/// @throws usage_error naming `what`.
 inline double parse_double(const std::string& s, const std::string& what) {
   std::size_t used = 0;
   double v = 0;
@@ -97,7 +131,10 @@ inline double parse_double(const std::string& s, const std::string& what) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used != s.size() || s.empty()) throw usage_error(what + ": '" + s + "' is not a number");
+  if (used != s.size() || s.empty())
+    throw usage_error(what + ": '" + kpo::detail::printable(s) + "' is not a number");
+  if (!std::isfinite(v))
+    throw usage_error(what + ": '" + kpo::detail::printable(s) + "' is not a finite number");
   return v;
 }
 
@@ -105,7 +142,8 @@ inline double parse_double(const std::string& s, const std::string& what) {
 inline Eigen::Vector2d parse_start_point(const std::string& s) {
   const std::size_t comma = s.find(',');
   if (comma == std::string::npos)
-    throw usage_error("--start: '" + s + "' is not X,Y (two numbers in metres)");
+    throw usage_error("--start: '" + kpo::detail::printable(s) +
+                      "' is not X,Y (two numbers in metres)");
   return {parse_double(s.substr(0, comma), "--start X"),
           parse_double(s.substr(comma + 1), "--start Y")};
 }
@@ -113,7 +151,8 @@ inline Eigen::Vector2d parse_start_point(const std::string& s) {
 /// Rejects any leftover option (an argument starting with "--").
 inline void reject_unknown_options(const std::vector<std::string>& args) {
   for (const auto& a : args)
-    if (a.size() > 2 && a.rfind("--", 0) == 0) throw usage_error("unknown option '" + a + "'");
+    if (a.size() > 2 && a.rfind("--", 0) == 0)
+      throw usage_error("unknown option '" + kpo::detail::printable(a) + "'");
 }
 
 }  // namespace kpo::tool

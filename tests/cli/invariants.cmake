@@ -24,3 +24,17 @@ kpo_cli_test(NAME invariants.no_file EXIT 2 STDERR "cannot open"
 kpo_cli_test(NAME invariants.usage EXIT 2 STDERR "one P-data FILE" ARGS invariants)
 kpo_cli_test(NAME invariants.unknown_option EXIT 2 STDERR "unknown option"
   ARGS invariants @DATA@/invariants_trefoil.pdata --fast)
+
+# Limits and the findings of the first fuzzing run (docs/limits.md).
+kpo_cli_test(NAME invariants.curls_1000 EXIT 0
+  STDOUT "crossings: 1000\n.*over closure \\(1000 crossings\\).*jones: 1\n.*knot: 0_1"
+  ARGS invariants @DATA@/invariants_curls_1000.pdata)
+kpo_cli_test(NAME invariants.beyond_the_limit EXIT 2
+  STDERR "virtual closure has 150 crossings after removing curls.*limit of 100 .docs/limits.md."
+  ARGS invariants @DATA@/invariants_150_twists.pdata)
+kpo_cli_test(NAME invariants.directory EXIT 2
+  STDERR "cannot read '[^']*data' \\(Is a directory\\)"
+  ARGS invariants @DATA@)
+kpo_cli_test(NAME invariants.binary_bytes_escaped EXIT 2
+  STDERR "row 2, column 2: '\\\\x01\\\\x00\\\\xff\\\\x1b.2J' is not an integer"
+  ARGS invariants @DATA@/invariants_binary.pdata)

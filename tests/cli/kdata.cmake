@@ -54,3 +54,18 @@ kpo_cli_test(NAME kdata.missing_file EXIT 2 STDERR "no_such.png"
        --camera ${_kd}/camera.json)
 kpo_cli_test(NAME kdata.unknown_option EXIT 2 STDERR "unknown option '--colour'"
   ARGS kdata ${_frame} --colour red)
+
+# Limits and the findings of the first fuzzing run (docs/limits.md).
+kpo_cli_test(NAME kdata.start_nan EXIT 2 STDERR "--start X: 'nan' is not a finite number"
+  ARGS kdata ${_frame} --start nan,nan)
+kpo_cli_test(NAME kdata.start_inf EXIT 2 STDERR "--start X: 'inf' is not a finite number"
+  ARGS kdata ${_frame} --start inf,inf)
+kpo_cli_test(NAME kdata.png_bomb EXIT 2
+  STDERR "bomb_1e6.png': its header claims 1000000x1000000 pixels .*limit of 67108864 pixels"
+  ARGS kdata --rgb ${_kd}/bomb_1e6.png --height ${_kd}/rope_height.png --camera ${_kd}/camera.json)
+kpo_cli_test(NAME kdata.camera_directory EXIT 2 STDERR "kdata': read error \\(Is a directory\\)"
+  ARGS kdata --rgb ${_kd}/rope_rgb.png --height ${_kd}/rope_height.png --camera ${_kd})
+kpo_cli_test(NAME kdata.camera_out_of_range EXIT 2
+  STDERR "camera_tiny.json': camera: meters_per_pixel 4.94[0-9]*e-324 is outside the physical range"
+  ARGS kdata --rgb ${_kd}/rope_rgb.png --height ${_kd}/rope_height.png
+       --camera ${_kd}/camera_tiny.json)

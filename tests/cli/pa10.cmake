@@ -46,7 +46,8 @@ kpo_cli_test(NAME pa10.ik.singular EXIT 1 STDOUT "^singular\n$"
 
 # bad input: exit 2, message on stderr, nothing on stdout
 kpo_cli_test(NAME pa10.fk.count EXIT 2 STDERR "7 joint values" ARGS pa10 fk 1 2 3)
-kpo_cli_test(NAME pa10.fk.nan EXIT 2 STDERR "joint 3 is not finite" ARGS pa10 fk 0 0 nan 0 0 0 0)
+kpo_cli_test(NAME pa10.fk.nan EXIT 2 STDERR "joint 3: 'nan' is not a finite number"
+  ARGS pa10 fk 0 0 nan 0 0 0 0)
 kpo_cli_test(NAME pa10.fk.limit EXIT 2 STDERR "joint 2 = 100° is outside"
   ARGS pa10 fk 0 100 0 0 0 0 0)
 kpo_cli_test(NAME pa10.fk.not_a_number EXIT 2 STDERR "joint 4" ARGS pa10 fk 0 0 0 x 0 0 0)
@@ -65,3 +66,7 @@ kpo_cli_test(NAME pa10.unknown EXIT 2 STDERR "fk' or 'ik'" ARGS pa10 jacobian)
 kpo_cli_test(NAME pa10.bad_model EXIT 2 STDERR "--model" ARGS pa10 fk 0 0 0 0 0 0 0 --model puma)
 kpo_cli_test(NAME pa10.unknown_option EXIT 2 STDERR "unknown option"
   ARGS pa10 fk 0 0 0 0 0 0 0 --fast)
+
+# Infinity is not a joint value either (docs/limits.md).
+kpo_cli_test(NAME pa10.fk.inf EXIT 2 STDERR "'-inf' is not a finite number"
+  ARGS pa10 fk 0 0 0 0 0 0 -inf)

@@ -66,3 +66,7 @@ kpo_cli_test(NAME identify.both_stdin EXIT 2 STDERR "only one of BEFORE and AFTE
 kpo_cli_test(NAME identify.one_argument EXIT 2 STDERR "usage: kpo identify" ARGS identify ${_fig})
 kpo_cli_test(NAME identify.bad_pdata EXIT 2 STDERR "AFTER '.*bad_involution.pdata': P-data column 1"
   ARGS identify ${_fig} @DATA@/pdata/bad_involution.pdata)
+
+# A directory is not a P-data file (it let std::ios_base::failure escape, docs/limits.md).
+kpo_cli_test(NAME apply.directory EXIT 2 STDERR "cannot read '[^']*pdata' \\(Is a directory\\)"
+  ARGS apply @DATA@/pdata "R1 s=1 first=upper sign=+")

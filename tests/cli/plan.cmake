@@ -44,3 +44,8 @@ set_tests_properties(cli.plan.overhand.text cli.plan.overhand.json cli.plan.over
   cli.plan.jump_is_unexplained.json cli.plan.no_camera cli.plan.no_frames
   cli.plan.bad_frame_argument cli.plan.missing_png cli.plan.bad_start
   PROPERTIES FIXTURES_REQUIRED kpo_plan_frames)
+
+# --start must be finite (docs/limits.md).
+kpo_cli_test(NAME plan.start_nan EXIT 2 STDERR "--start Y: 'nan' is not a finite number"
+  ARGS plan --camera ${_cam} --start 0.1,nan ${_f0} ${_f1})
+set_tests_properties(cli.plan.start_nan PROPERTIES FIXTURES_REQUIRED kpo_plan_frames)
