@@ -18,6 +18,7 @@ option(KPO_BUILD_TESTS "Build kpo's tests" ${PROJECT_IS_TOP_LEVEL})
 option(KPO_BUILD_EXAMPLES "Build kpo's examples and the kpo tool" ${PROJECT_IS_TOP_LEVEL})
 option(KPO_BUILD_BENCHMARKS "Build kpo's benchmarks (needs Google Benchmark)" OFF)
 option(KPO_SANITIZE "Build tests and examples with ASan + UBSan" OFF)
+option(KPO_BUILD_FUZZERS "Build the libFuzzer harnesses of tests/fuzz (clang only)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
@@ -85,6 +86,17 @@ if(KPO_BUILD_TESTS)
 endif()
 if(KPO_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+# Fuzzers (scripts/fuzz.sh): libFuzzer comes with clang only; they need libpng and nlohmann_json.
+if(KPO_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "KPO_BUILD_FUZZERS needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  if(NOT (KPO_HAVE_PNG AND KPO_HAVE_JSON))
+    message(FATAL_ERROR "KPO_BUILD_FUZZERS needs libpng and nlohmann_json")
+  endif()
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
 
 # --- install and export --------------------------------------------------------------------

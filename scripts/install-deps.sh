@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
 # Installs what kpo's build, tests and demo need on Debian 12 (as root), or prints the exact
-# command to run when not root. Optional peers for the benchmarks: pass --bench.
+# command to run when not root. Optional peers for the benchmarks: pass --bench; clang and
+# libFuzzer for scripts/fuzz.sh: --fuzz.
 set -euo pipefail
 pkgs=(cmake ninja-build g++ libeigen3-dev catch2 libpng-dev nlohmann-json3-dev ccache)
 if [[ "${1:-}" == "--bench" ]]; then
   pkgs+=(libbenchmark-dev libopencv-contrib-dev liborocos-kdl-dev regina-normal-dev)
+fi
+if [[ "${1:-}" == "--fuzz" ]]; then  # scripts/fuzz.sh: clang with libFuzzer
+  pkgs+=(clang libclang-rt-14-dev)
 fi
 missing=()
 for p in "${pkgs[@]}"; do
