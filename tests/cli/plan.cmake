@@ -45,7 +45,6 @@ set_tests_properties(cli.plan.overhand.text cli.plan.overhand.json cli.plan.over
   cli.plan.bad_frame_argument cli.plan.missing_png cli.plan.bad_start
   PROPERTIES FIXTURES_REQUIRED kpo_plan_frames)
 
-# --start must be finite (docs/limits.md).
+# --start must be finite (docs/limits.md); it is checked before any frame is read.
 kpo_cli_test(NAME plan.start_nan EXIT 2 STDERR "--start Y: 'nan' is not a finite number"
-  ARGS plan --camera ${_cam} --start 0.1,nan ${_f0} ${_f1})
-set_tests_properties(cli.plan.start_nan PROPERTIES FIXTURES_REQUIRED kpo_plan_frames)
+  ARGS plan --camera @DATA@/kdata/camera.json --start 0.1,nan a.png:b.png c.png:d.png)
