@@ -53,6 +53,16 @@ if(nlohmann_json_FOUND)
   set(KPO_HAVE_JSON ON)
 endif()
 
+# Optional MuJoCo world (kpo/sim/mujoco/*.hpp, docs/simulation.md): kpo::mujoco adds MuJoCo 2.2.
+find_package(mujoco QUIET)
+if(mujoco_FOUND AND TARGET mujoco::mujoco)
+  add_library(kpo_mujoco INTERFACE)
+  add_library(kpo::mujoco ALIAS kpo_mujoco)
+  set_target_properties(kpo_mujoco PROPERTIES EXPORT_NAME mujoco)
+  target_link_libraries(kpo_mujoco INTERFACE kpo_lib mujoco::mujoco)
+  set(KPO_HAVE_MUJOCO ON)
+endif()
+
 # --- developer flags for the project's own targets (not installed) -------------------------
 add_library(kpo_dev_flags INTERFACE)
 target_compile_options(kpo_dev_flags INTERFACE
@@ -95,6 +105,9 @@ if(KPO_HAVE_PNG)
 endif()
 if(KPO_HAVE_JSON)
   list(APPEND _kpo_install_targets kpo_json)
+endif()
+if(KPO_HAVE_MUJOCO)
+  list(APPEND _kpo_install_targets kpo_mujoco)
 endif()
 install(TARGETS ${_kpo_install_targets} EXPORT kpoTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -2,7 +2,7 @@
 # Installs what kpo's build, tests and demo need on Debian 12 (as root), or prints the exact
 # command to run when not root. Optional peers for the benchmarks: pass --bench.
 set -euo pipefail
-pkgs=(cmake ninja-build g++ libeigen3-dev catch2 libpng-dev nlohmann-json3-dev ccache)
+pkgs=(cmake ninja-build g++ libeigen3-dev catch2 libpng-dev nlohmann-json3-dev ccache libmujoco-dev)
 if [[ "${1:-}" == "--bench" ]]; then
   pkgs+=(libbenchmark-dev libopencv-contrib-dev liborocos-kdl-dev regina-normal-dev)
 fi
