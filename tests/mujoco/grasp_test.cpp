@@ -1,0 +1,164 @@
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+
+#include "kpo/geometry/centreline.hpp"
+#include "kpo/sim/mujoco/arm.hpp"
+#include "kpo/sim/mujoco/world.hpp"
+#include "support.hpp"
+
+using namespace kpo;
+using namespace kpo::test_mj;
+
+namespace {
+
+// Runs a motion and requires it to complete (printing why not).
+void run(mujoco_world& w, arm_id a, const joint_trajectory& t) {
+  const motion_result r = w.execute(a, t);
+  INFO(r.message);
+  REQUIRE(r.ok());
+}
+
+// Ready above `p` (+5 cm), down onto it, close; returns the gripper's answer.
+// A hand already pointing down goes there in straight lines (up first if it is low).
+gripper_result pick(mujoco_world& w, arm_id a, const Eigen::Vector3d& p, double yaw) {
+  const Eigen::Isometry3d t = w.tool_pose(a);
+  const Eigen::Vector3d above = p + Eigen::Vector3d(0, 0, 0.05);
+  if (t.linear().col(2).z() < -0.99) {
+    const Eigen::Vector3d up(t.translation().x(), t.translation().y(),
+                             std::max(t.translation().z(), above.z()));
+    run(w, a, line_path(w, a, {up, above}, yaw));
+  } else {
+    run(w, a, joint_move(w, a, ready(w, a, p + Eigen::Vector3d(0, 0, 0.25), yaw)));
+    run(w, a, line_path(w, a, {above}, yaw));
+  }
+  run(w, a, line_path(w, a, {p}, yaw, 0.05));
+  return w.gripper(a, gripper_action::close);
+}
+
+// The rope point at arc length s and its heading (yaw of the tangent).
+std::pair<Eigen::Vector3d, double> rope_at(const mujoco_world& w, double s) {
+  const auto [p, d] = along(w.centreline(), s);
+  return {p, std::atan2(d.y(), d.x())};
+}
+
+// The grasped point is where the hand's forward kinematics puts it.
+void check_follows_hand(const mujoco_world& w, arm_id a) {
+  const Eigen::Isometry3d fk = w.kinematics(a).forward(w.joints(a));
+  CHECK((w.grasped_point(a) - fk * w.grasp_offset(a)).norm() < 0.002);
+}
+
+}  // namespace
+
+TEST_CASE("mujoco grasp: a gripper closed over empty table grasps nothing", "[mujoco]") {
+  mujoco_world w;  // rope straight along y = 0
+  const arm_id a = arm_id::main;
+  mujoco_arm arm(w, a);
+  const gripper_result none = pick(w, a, {0.5, 0.2, 0.004}, 0.0);
+  CHECK(none.closed);
+  CHECK_FALSE(none.holding);
+  CHECK_THAT(none.message, Catch::Contains("no rope"));
+  CHECK(w.grasped_link(a) < 0);
+  // Lifting moves no rope.
+  const auto before = w.centreline();
+  run(w, a, line_path(w, a, {{0.5, 0.2, 0.1}}, 0.0));
+  const auto after = w.centreline();
+  for (std::size_t i = 0; i < before.size(); ++i) CHECK((after[i] - before[i]).norm() < 1e-3);
+  // Over the rope but 3 cm too high: nothing either.
+  CHECK(arm.gripper(gripper_action::open).closed == false);
+  CHECK_FALSE(pick(w, a, {0.5, 0.0, 0.034}, 0.0).holding);
+  arm.gripper(gripper_action::open);
+  // On the rope: held.
+  run(w, a, line_path(w, a, {{0.5, 0.0, 0.004}}, 0.0, 0.05));
+  const gripper_result held = arm.gripper(gripper_action::close);
+  CHECK(held.holding);
+  CHECK(w.grasped_link(a) >= 0);
+  arm.gripper(gripper_action::open);
+  CHECK(w.grasped_link(a) < 0);
+}
+
+TEST_CASE("mujoco grasp: lift, move and release an end moves only what physics allows",
+          "[mujoco]") {
+  mujoco_world w;
+  w.place_rope(c_shape());
+  w.advance(0.5);
+  const arm_id a = arm_id::main;
+  const auto start = w.centreline();
+  const auto [g, yaw] = rope_at(w, 0.02);
+  REQUIRE(pick(w, a, g, yaw).holding);
+  run(w, a, line_path(w, a, {g + Eigen::Vector3d(0, 0, 0.10)}, yaw));
+  check_follows_hand(w, a);
+  const Eigen::Vector3d to = g + Eigen::Vector3d(-0.04, 0.08, 0.10);
+  run(w, a, line_path(w, a, {to}, yaw));
+  check_follows_hand(w, a);
+  run(w, a, line_path(w, a, {Eigen::Vector3d(to.x(), to.y(), g.z())}, yaw, 0.05));
+  check_follows_hand(w, a);
+  w.gripper(a, gripper_action::open);
+  run(w, a, line_path(w, a, {Eigen::Vector3d(to.x(), to.y(), 0.1)}, yaw));
+  w.advance(0.5);
+  const auto end = w.centreline();
+  // The grasped point went where the hand put it; the far half of the rope stayed.
+  CHECK((along(end, 0.02).first.head<2>() - to.head<2>()).norm() < 0.01);
+  const std::size_t far = end.size() * 3 / 4;
+  for (std::size_t i = far; i < end.size(); ++i) CHECK((end[i] - start[i]).norm() < 0.005);
+  CHECK(find_self_crossings(end).empty());
+  CHECK(w.run_integrity().ok());
+}
+
+TEST_CASE("mujoco grasp: an end dragged over the rope at lift height crosses it on top",
+          "[mujoco]") {
+  mujoco_world w;
+  w.place_rope(c_shape());
+  w.advance(0.5);
+  const arm_id a = arm_id::main;
+  const auto [g, yaw] = rope_at(w, 0.02);
+  REQUIRE(pick(w, a, g, yaw).holding);
+  const Eigen::Vector3d d(0.60, -0.20, g.z());
+  run(w, a, line_path(w, a, {g + Eigen::Vector3d(0, 0, 0.10), d + Eigen::Vector3d(0, 0, 0.10), d},
+                      yaw));
+  w.gripper(a, gripper_action::open);
+  run(w, a, line_path(w, a, {d + Eigen::Vector3d(0, 0, 0.10)}, yaw));
+  w.advance(0.5);
+  const auto p = w.centreline();
+  const auto xs = find_self_crossings(p);
+  REQUIRE(xs.size() == 1);
+  // The dragged part (the start terminal's) is the earlier passage, and it is on top.
+  CHECK(xs[0].first_chord < 8);
+  CHECK(xs[0].first_z > xs[0].second_z);
+  CAPTURE(w.run_integrity().min_gap_radii, w.run_integrity().length_error,
+          w.run_integrity().gap_link_a, w.run_integrity().gap_link_b);
+  CHECK(w.run_integrity().ok());
+}
+
+TEST_CASE("mujoco grasp: an end dragged low under a segment held up by the helper crosses "
+          "under it",
+          "[mujoco]") {
+  mujoco_world w;
+  w.place_rope(c_shape());
+  w.advance(0.5);
+  const arm_id m = arm_id::main, h = arm_id::helper;
+  // The helper lifts the lower strand 5 cm beside where the end will pass.
+  const auto p0 = w.centreline();
+  const double s_h = 0.28 + std::numbers::pi * 0.10 + 0.10;  // (0.60, -0.10) on the C
+  const auto [hg, hyaw] = rope_at(w, s_h);
+  REQUIRE(pick(w, h, hg, hyaw).holding);
+  run(w, h, line_path(w, h, {hg + Eigen::Vector3d(0, 0, 0.06)}, hyaw, 0.05));
+  const auto [g, yaw] = rope_at(w, 0.02);
+  REQUIRE(pick(w, m, g, yaw).holding);
+  const Eigen::Vector3d d(0.52, -0.22, g.z());
+  run(w, m, line_path(w, m, {g + Eigen::Vector3d(0, 0, 0.006), d + Eigen::Vector3d(0, 0, 0.006), d},
+                      yaw));
+  w.gripper(m, gripper_action::open);
+  run(w, m, line_path(w, m, {d + Eigen::Vector3d(0, 0, 0.10)}, yaw));
+  run(w, h, line_path(w, h, {hg}, hyaw, 0.05));
+  w.gripper(h, gripper_action::open);
+  run(w, h, line_path(w, h, {hg + Eigen::Vector3d(0, 0, 0.10)}, hyaw));
+  w.advance(0.5);
+  const auto p = w.centreline();
+  const auto xs = find_self_crossings(p);
+  REQUIRE(xs.size() == 1);
+  CHECK(xs[0].first_chord < 8);
+  CHECK(xs[0].first_z < xs[0].second_z);
+  CHECK(w.run_integrity().ok());
+  (void)p0;
+}
