@@ -10,45 +10,6 @@
 using namespace kpo;
 using namespace kpo::test_mj;
 
-namespace {
-
-// Runs a motion and requires it to complete (printing why not).
-void run(mujoco_world& w, arm_id a, const joint_trajectory& t) {
-  const motion_result r = w.execute(a, t);
-  INFO(r.message);
-  REQUIRE(r.ok());
-}
-
-// Ready above `p` (+5 cm), down onto it, close; returns the gripper's answer.
-// A hand already pointing down goes there in straight lines (up first if it is low).
-gripper_result pick(mujoco_world& w, arm_id a, const Eigen::Vector3d& p, double yaw) {
-  const Eigen::Isometry3d t = w.tool_pose(a);
-  const Eigen::Vector3d above = p + Eigen::Vector3d(0, 0, 0.05);
-  if (t.linear().col(2).z() < -0.99) {
-    const Eigen::Vector3d up(t.translation().x(), t.translation().y(),
-                             std::max(t.translation().z(), above.z()));
-    run(w, a, line_path(w, a, {up, above}, yaw));
-  } else {
-    run(w, a, joint_move(w, a, ready(w, a, p + Eigen::Vector3d(0, 0, 0.25), yaw)));
-    run(w, a, line_path(w, a, {above}, yaw));
-  }
-  run(w, a, line_path(w, a, {p}, yaw, 0.05));
-  return w.gripper(a, gripper_action::close);
-}
-
-// The rope point at arc length s and its heading (yaw of the tangent).
-std::pair<Eigen::Vector3d, double> rope_at(const mujoco_world& w, double s) {
-  const auto [p, d] = along(w.centreline(), s);
-  return {p, std::atan2(d.y(), d.x())};
-}
-
-// The grasped point is where the hand's forward kinematics puts it.
-void check_follows_hand(const mujoco_world& w, arm_id a) {
-  const Eigen::Isometry3d fk = w.kinematics(a).forward(w.joints(a));
-  CHECK((w.grasped_point(a) - fk * w.grasp_offset(a)).norm() < 0.002);
-}
-
-}  // namespace
 
 TEST_CASE("mujoco grasp: a gripper closed over empty table grasps nothing", "[mujoco]") {
   mujoco_world w;  // rope straight along y = 0
