@@ -13,6 +13,9 @@ find_library(KPO_GMP_LIB gmp)
 find_library(KPO_GMPXX_LIB gmpxx)
 
 file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+if(NOT TARGET kpo::mujoco)
+  list(FILTER _benches EXCLUDE REGEX "bench_mujoco\\.cpp$")  # the MuJoCo world needs MuJoCo
+endif()
 foreach(src IN LISTS _benches)
   get_filename_component(_name ${src} NAME_WE)
   add_executable(${_name} ${src})
@@ -21,6 +24,10 @@ foreach(src IN LISTS _benches)
     target_link_libraries(${_name} PRIVATE kpo::png)
   endif()
 endforeach()
+
+if(TARGET bench_mujoco)
+  target_link_libraries(bench_mujoco PRIVATE kpo::mujoco)
+endif()
 
 # bench_ik: orocos-KDL's NR_JL and LMA solvers as peers of the closed-form PA10 IK.
 if(TARGET bench_ik AND orocos_kdl_FOUND)

@@ -119,7 +119,10 @@ inline void arm_mjcf(std::ostringstream& os, const mujoco_arm_config& a, int own
   os << "  <option timestep=\"" << num(c.timestep) << "\" solver=\"" << c.solver
      << "\" iterations=\"" << c.solver_iterations << "\" integrator=\"" << c.integrator
      << "\" cone=\"" << c.cone << "\"/>\n";
-  os << "  <size nconmax=\"" << 40 * n + 200 << "\" njmax=\"" << 160 * n + 800 << "\"/>\n";
+  // Room for 6 contacts per link (2 with the table, the rest with other links) and 4
+  // constraint rows per contact (pyramidal cone, condim 3), plus the welds and arm contacts.
+  const int ncon = 6 * n + 100;
+  os << "  <size nconmax=\"" << ncon << "\" njmax=\"" << 4 * ncon + 14 * 6 << "\"/>\n";
   os << "  <default>\n";
   os << "    <geom solref=\"" << num(c.contact_timeconst) << " 1\"/>\n";
   os << "  </default>\n";

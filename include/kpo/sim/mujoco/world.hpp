@@ -43,8 +43,10 @@ struct rope_integrity {
   /// in rope radii; below 1.6 the capsules overlap by more than 20 % (tunnelling).
   double min_gap_radii = std::numeric_limits<double>::infinity();
   int gap_link_a = -1, gap_link_b = -1;  ///< the two links of the smallest gap
+  /// MuJoCo ran out of room for contacts or constraint rows (some were dropped).
+  bool overflow = false;
   [[nodiscard]] bool ok(double length_tol = 0.01, double min_gap = 1.6) const noexcept {
-    return length_error <= length_tol && min_gap_radii >= min_gap;
+    return !overflow && length_error <= length_tol && min_gap_radii >= min_gap;
   }
 };
 
@@ -655,6 +657,8 @@ class mujoco_world {
 
   void note_integrity() {
     const rope_integrity r = integrity();
+    run_.overflow = run_.overflow || data_->warning[mjWARN_CONTACTFULL].number > 0 ||
+                    data_->warning[mjWARN_CNSTRFULL].number > 0;
     run_.length = r.length;
     run_.length_error = std::max(run_.length_error, r.length_error);
     if (r.min_gap_radii < run_.min_gap_radii) {
