@@ -3,6 +3,7 @@
 // while the helper moves, and the cost of one camera frame. Built only with kpo::mujoco.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -48,6 +49,8 @@ joint_trajectory through(const mujoco_world& w, arm_id a, const std::vector<Eige
 joint_trajectory to_joints(const mujoco_world& w, arm_id a, const pa10::joint_vector& q, double T) {
   joint_trajectory t;
   const pa10::joint_vector q0 = w.joints(a);
+  const auto vmax = w.kinematics(a).max_speeds();
+  for (int j = 0; j < 7; ++j) T = std::max(T, 1.6 * std::abs(q(j) - q0(j)) / vmax(j));
   for (int i = 0; i <= 20; ++i) {
     const double u = i / 20.0, s = u * u * (3 - 2 * u);
     t.time.push_back(T * u);
@@ -82,8 +85,9 @@ void rope_and_arms(benchmark::State& state) {
   const Eigen::Vector3d g = w.centreline()[1];
   const arm_id m = arm_id::main, h = arm_id::helper;
   const srs_ik_result up = w.kinematics(m).solve(hand_down(g + Eigen::Vector3d(0, 0, 0.2), 0.0));
-  w.execute(m, to_joints(w, m, up.q, 2.0));
-  w.execute(m, through(w, m, {g + Eigen::Vector3d(0, 0, 0.1), g}, 1.0));
+  if (!w.execute(m, to_joints(w, m, up.q, 2.0)).ok() ||
+      !w.execute(m, through(w, m, {g + Eigen::Vector3d(0, 0, 0.1), g}, 1.0)).ok())
+    state.SkipWithError("cannot reach the rope");
   if (!w.gripper(m, gripper_action::close).holding) state.SkipWithError("no grasp");
   std::vector<Eigen::Vector3d> circle;
   for (int i = 0; i <= 50; ++i) {
@@ -95,10 +99,12 @@ void rope_and_arms(benchmark::State& state) {
   double sim = 0;
   bool flip = false;
   for (auto _ : state) {
-    const joint_trajectory t = through(w, m, circle, 0.02);
-    if (!w.execute(m, t).ok()) state.SkipWithError("main arm motion failed");
+    const joint_trajectory t = through(w, m, circle, 0.04);
+    const motion_result rm = w.execute(m, t);
+    if (!rm.ok()) state.SkipWithError(rm.message.c_str());
     const joint_trajectory th = to_joints(w, h, flip ? hq2.q : hq.q, 1.0);
-    if (!w.execute(h, th).ok()) state.SkipWithError("helper motion failed");
+    const motion_result rh = w.execute(h, th);
+    if (!rh.ok()) state.SkipWithError(rh.message.c_str());
     flip = !flip;
     sim += t.time.back() + th.time.back();
   }
