@@ -67,8 +67,8 @@ void rope_alone(benchmark::State& state) {
   w.place_rope(random_rope({}, 1));
   const double chunk = 0.5;
   for (auto _ : state) w.advance(chunk);
-  state.counters["sim_s_per_cpu_s"] =
-      benchmark::Counter(chunk * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["sim_s_per_cpu_s"] = benchmark::Counter(
+      chunk * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["min_gap_radii"] = w.run_integrity().min_gap_radii;
 }
 BENCHMARK(rope_alone)->Arg(25)->Arg(32)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond);
@@ -80,7 +80,9 @@ void rope_and_arms(benchmark::State& state) {
   c.rope.links = static_cast<int>(state.range(0));
   mujoco_world w(c);
   std::vector<Eigen::Vector3d> straight;
-  for (int i = 0; i <= 80; ++i) straight.emplace_back(0.40 + 0.8 * i / 80.0 * 0.5, -0.2 + 0.8 * i / 80.0 * std::sqrt(0.75), 0.004);
+  for (int i = 0; i <= 80; ++i)
+    straight.emplace_back(0.40 + 0.8 * i / 80.0 * 0.5, -0.2 + 0.8 * i / 80.0 * std::sqrt(0.75),
+                          0.004);
   w.place_rope(straight);
   const Eigen::Vector3d g = w.centreline()[1];
   const arm_id m = arm_id::main, h = arm_id::helper;
@@ -92,7 +94,8 @@ void rope_and_arms(benchmark::State& state) {
   std::vector<Eigen::Vector3d> circle;
   for (int i = 0; i <= 50; ++i) {
     const double t = 2 * std::numbers::pi * i / 50;
-    circle.push_back(g + Eigen::Vector3d(0.06 * std::sin(t), 0.06 * (1 - std::cos(t)), 0.02 * std::sin(t / 2)));
+    circle.push_back(
+        g + Eigen::Vector3d(0.06 * std::sin(t), 0.06 * (1 - std::cos(t)), 0.02 * std::sin(t / 2)));
   }
   const srs_ik_result hq = w.kinematics(h).solve(hand_down({0.75, 0.25, 0.3}, 0.0));
   const srs_ik_result hq2 = w.kinematics(h).solve(hand_down({0.75, -0.25, 0.3}, 0.0));

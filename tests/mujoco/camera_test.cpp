@@ -1,7 +1,8 @@
+#include "kpo/sim/mujoco/camera.hpp"
+
 #include <catch2/catch.hpp>
 
 #include "kpo/geometry/kdata_to_pdata.hpp"
-#include "kpo/sim/mujoco/camera.hpp"
 #include "kpo/sim/mujoco/world.hpp"
 #include "kpo/vision/pipeline.hpp"
 #include "support.hpp"
@@ -19,8 +20,8 @@ TEST_CASE("mujoco camera: frames after the arms retreat show the simulated rope"
   const auto [g, yaw] = rope_at(w, 0.02);
   REQUIRE(pick(w, a, g, yaw).holding);
   const Eigen::Vector3d d(0.60, -0.20, g.z());
-  run(w, a, line_path(w, a, {g + Eigen::Vector3d(0, 0, 0.10), d + Eigen::Vector3d(0, 0, 0.10), d},
-                      yaw));
+  run(w, a,
+      line_path(w, a, {g + Eigen::Vector3d(0, 0, 0.10), d + Eigen::Vector3d(0, 0, 0.10), d}, yaw));
   // The hand is over the table: the camera refuses and names it.
   CHECK_THROWS_WITH(cam.next(), Catch::Contains("main arm"));
   w.gripper(a, gripper_action::open);

@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <cstdio>
 
 #include "kpo/geometry/centreline.hpp"
@@ -9,7 +8,6 @@
 
 using namespace kpo;
 using namespace kpo::test_mj;
-
 
 TEST_CASE("mujoco grasp: a gripper closed over empty table grasps nothing", "[mujoco]") {
   mujoco_world w;  // rope straight along y = 0
@@ -75,8 +73,8 @@ TEST_CASE("mujoco grasp: an end dragged over the rope at lift height crosses it 
   const auto [g, yaw] = rope_at(w, 0.02);
   REQUIRE(pick(w, a, g, yaw).holding);
   const Eigen::Vector3d d(0.60, -0.20, g.z());
-  run(w, a, line_path(w, a, {g + Eigen::Vector3d(0, 0, 0.10), d + Eigen::Vector3d(0, 0, 0.10), d},
-                      yaw));
+  run(w, a,
+      line_path(w, a, {g + Eigen::Vector3d(0, 0, 0.10), d + Eigen::Vector3d(0, 0, 0.10), d}, yaw));
   w.gripper(a, gripper_action::open);
   run(w, a, line_path(w, a, {d + Eigen::Vector3d(0, 0, 0.10)}, yaw));
   w.advance(0.5);
@@ -91,9 +89,10 @@ TEST_CASE("mujoco grasp: an end dragged over the rope at lift height crosses it 
   CHECK(w.run_integrity().ok());
 }
 
-TEST_CASE("mujoco grasp: an end dragged low under a segment held up by the helper crosses "
-          "under it",
-          "[mujoco]") {
+TEST_CASE(
+    "mujoco grasp: an end dragged low under a segment held up by the helper crosses "
+    "under it",
+    "[mujoco]") {
   mujoco_world w;
   w.place_rope(c_shape());
   w.advance(0.5);
@@ -107,8 +106,9 @@ TEST_CASE("mujoco grasp: an end dragged low under a segment held up by the helpe
   const auto [g, yaw] = rope_at(w, 0.02);
   REQUIRE(pick(w, m, g, yaw).holding);
   const Eigen::Vector3d d(0.52, -0.22, g.z());
-  run(w, m, line_path(w, m, {g + Eigen::Vector3d(0, 0, 0.006), d + Eigen::Vector3d(0, 0, 0.006), d},
-                      yaw));
+  run(w, m,
+      line_path(w, m, {g + Eigen::Vector3d(0, 0, 0.006), d + Eigen::Vector3d(0, 0, 0.006), d},
+                yaw));
   w.gripper(m, gripper_action::open);
   run(w, m, line_path(w, m, {d + Eigen::Vector3d(0, 0, 0.10)}, yaw));
   run(w, h, line_path(w, h, {hg}, hyaw, 0.05));

@@ -1,9 +1,8 @@
 // The pictures of docs/simulation.md: with KPO_SIM_PICTURES=<dir> in the environment this writes
 // sim_*.png there (workcell views drawn from MuJoCo's geoms, camera frames); without it the
 // case only checks the drawing on one small view.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -48,13 +47,17 @@ image_u8 draw(const mujoco_world& w, const Eigen::Vector3d& e1, const Eigen::Vec
         const Eigen::Vector3d l0 = q.x() * e1 + q.y() * e2;
         double z = -std::numeric_limits<double>::infinity();
         if (type == mjGEOM_PLANE) {
-          if (std::abs(e3.z()) > 0.5) z = -10;                 // the table under everything
-          else if (l0.z() < 0 && l0.z() > -0.02) z = 10;  // its edge in a side view
+          if (std::abs(e3.z()) > 0.5)
+            z = -10;  // the table under everything
+          else if (l0.z() < 0 && l0.z() > -0.02)
+            z = 10;  // its edge in a side view
         } else if (type == mjGEOM_CAPSULE) {
           const Eigen::Vector3d a = c - sz[1] * r.col(2), b = c + sz[1] * r.col(2);
           const Eigen::Vector2d a2(a.dot(e1), a.dot(e2)), b2(b.dot(e1), b.dot(e2));
           const Eigen::Vector2d ab = b2 - a2;
-          const double t = ab.squaredNorm() > 0 ? std::clamp((q - a2).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+          const double t = ab.squaredNorm() > 0
+                               ? std::clamp((q - a2).dot(ab) / ab.squaredNorm(), 0.0, 1.0)
+                               : 0.0;
           const double dist = (q - (a2 + t * ab)).norm();
           if (dist <= sz[0]) z = (a + t * (b - a)).dot(e3) + std::sqrt(sz[0] * sz[0] - dist * dist);
         } else {
@@ -79,7 +82,8 @@ image_u8 draw(const mujoco_world& w, const Eigen::Vector3d& e1, const Eigen::Vec
           depth[i] = z;
           const double shade = type == mjGEOM_PLANE ? 1.0 : 0.75 + 0.25 * std::tanh(4 * z);
           for (int ch = 0; ch < 3; ++ch)
-            img(u, v, ch) = static_cast<std::uint8_t>(std::clamp(255.0 * rgba[ch] * shade, 0.0, 255.0));
+            img(u, v, ch) =
+                static_cast<std::uint8_t>(std::clamp(255.0 * rgba[ch] * shade, 0.0, 255.0));
         }
       }
   }
@@ -120,7 +124,8 @@ TEST_CASE("mujoco pictures: the workcell drawings and camera frames of docs/simu
     const views v = workcell(w, 0.02);
     bool rope = false;
     for (int y = 0; y < v.top.height(); ++y)
-      for (int x = 0; x < v.top.width(); ++x) rope = rope || (v.top(x, y, 0) > 150 && v.top(x, y, 2) < 80);
+      for (int x = 0; x < v.top.width(); ++x)
+        rope = rope || (v.top(x, y, 0) > 150 && v.top(x, y, 2) < 80);
     CHECK(rope);
     return;
   }
@@ -138,7 +143,8 @@ TEST_CASE("mujoco pictures: the workcell drawings and camera frames of docs/simu
   const auto [g, yaw] = rope_at(w, 0.02);
   REQUIRE(pick(w, a, g, yaw).holding);
   const Eigen::Vector3d d(0.60, -0.20, g.z());
-  run(w, a, line_path(w, a, {g + Eigen::Vector3d(0, 0, 0.10), Eigen::Vector3d(0.55, -0.05, 0.1)}, yaw));
+  run(w, a,
+      line_path(w, a, {g + Eigen::Vector3d(0, 0, 0.10), Eigen::Vector3d(0.55, -0.05, 0.1)}, yaw));
   save("over_mid", workcell(w, 0.0025));
   write_png(out + "/sim_frame_over_mid.png", half(cam.render_now().image.rgb).view());
   run(w, a, line_path(w, a, {d + Eigen::Vector3d(0, 0, 0.10), d}, yaw));
@@ -160,7 +166,10 @@ TEST_CASE("mujoco pictures: the workcell drawings and camera frames of docs/simu
   REQUIRE(pick(u, h, hg, hyaw).holding);
   run(u, h, line_path(u, h, {hg + Eigen::Vector3d(0, 0, 0.06)}, hyaw, 0.05));
   REQUIRE(pick(u, a, g2, yaw2).holding);
-  run(u, a, line_path(u, a, {g2 + Eigen::Vector3d(0, 0, 0.006), Eigen::Vector3d(0.50, -0.07, g2.z() + 0.006)}, yaw2));
+  run(u, a,
+      line_path(u, a,
+                {g2 + Eigen::Vector3d(0, 0, 0.006), Eigen::Vector3d(0.50, -0.07, g2.z() + 0.006)},
+                yaw2));
   save("under_mid", workcell(u, 0.0025));
 #else
   WARN("no libpng: pictures not written");

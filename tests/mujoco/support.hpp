@@ -5,14 +5,13 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
-#include <utility>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
-
-#include <catch2/catch.hpp>
 
 #include "kpo/robot/joint_path.hpp"
 #include "kpo/sim/mujoco/world.hpp"
@@ -75,7 +74,8 @@ inline joint_trajectory joint_move(const mujoco_world& w, arm_id a, const pa10::
                                    double duration = 1.0) {
   const pa10::joint_vector q0 = w.joints(a);
   const auto vmax = w.kinematics(a).max_speeds();
-  for (int j = 0; j < 7; ++j) duration = std::max(duration, 1.25 * std::abs(q(j) - q0(j)) / vmax(j));
+  for (int j = 0; j < 7; ++j)
+    duration = std::max(duration, 1.25 * std::abs(q(j) - q0(j)) / vmax(j));
   joint_trajectory t;
   const int n = 20;
   for (int i = 0; i <= n; ++i) {
@@ -130,7 +130,6 @@ inline std::vector<Eigen::Vector3d> c_shape(double len = 0.8, double z = 0.006) 
   for (int i = 1; i <= 40; ++i) p.emplace_back(0.70 - bottom * i / 40.0, -r, z);
   return p;
 }
-
 
 // Runs a motion and requires it to complete (printing why not).
 inline void run(mujoco_world& w, arm_id a, const joint_trajectory& t) {

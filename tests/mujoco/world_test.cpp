@@ -1,10 +1,10 @@
-#include <catch2/catch.hpp>
+#include "kpo/sim/mujoco/world.hpp"
 
+#include <catch2/catch.hpp>
 #include <string>
 
 #include "kpo/geometry/centreline.hpp"
 #include "kpo/sim/mujoco/random_rope.hpp"
-#include "kpo/sim/mujoco/world.hpp"
 #include "support.hpp"
 
 using namespace kpo;

@@ -16,9 +16,7 @@ namespace kpo {
 class mujoco_arm {
  public:
   /// @throws invalid_input if the world has no arms.
-  mujoco_arm(mujoco_world& world, arm_id id) : world_(&world), id_(id) {
-    (void)world.joints(id);
-  }
+  mujoco_arm(mujoco_world& world, arm_id id) : world_(&world), id_(id) { (void)world.joints(id); }
 
   /// The present joint values [rad].
   [[nodiscard]] Eigen::VectorXd joints() const { return world_->joints(id_); }

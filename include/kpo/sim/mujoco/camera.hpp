@@ -62,7 +62,8 @@ class mujoco_top_camera {
   /// Renders the rope as it is now whatever the arms do (for pictures and debugging) and
   /// counts it as a frame. The result is `last_render()`.
   const rendered_frame& render_now() {
-    const std::uint64_t s = detail::synth::splitmix64(cfg_.seed ^ (0x9e3779b97f4a7c15ull * (index_ + 1)));
+    const std::uint64_t s =
+        detail::synth::splitmix64(cfg_.seed ^ (0x9e3779b97f4a7c15ull * (index_ + 1)));
     centreline_.points = world_->centreline();
     centreline_.tangents.clear();
     centreline_.radius = world_->config().rope.radius();
@@ -85,13 +86,16 @@ class mujoco_top_camera {
       return px.x() > -rp && px.x() < w - 1 + rp && px.y() > -rp && px.y() < h - 1 + rp;
     };
     for (arm_id a : {arm_id::main, arm_id::helper}) {
-      const mujoco_arm_config& ac = a == arm_id::main ? world_->config().main : world_->config().helper;
+      const mujoco_arm_config& ac =
+          a == arm_id::main ? world_->config().main : world_->config().helper;
       const auto frames = world_->kinematics(a).chain().frames(world_->joints(a));
-      const double radius = std::max({ac.radius_base, ac.radius_upper, ac.radius_fore, ac.radius_wrist});
+      const double radius =
+          std::max({ac.radius_base, ac.radius_upper, ac.radius_fore, ac.radius_wrist});
       for (std::size_t i = 0; i + 1 < frames.size(); ++i)
         for (int k = 0; k <= 10; ++k) {
-          const Eigen::Vector3d p = frames[i].translation() +
-                                    (frames[i + 1].translation() - frames[i].translation()) * (k / 10.0);
+          const Eigen::Vector3d p =
+              frames[i].translation() +
+              (frames[i + 1].translation() - frames[i].translation()) * (k / 10.0);
           if (in_view(p, radius))
             return ac.name + " arm link " + std::to_string(i + 1) + " is in view at (" +
                    std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " +

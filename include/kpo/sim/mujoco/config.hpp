@@ -61,13 +61,14 @@ struct mujoco_arm_config {
 struct mujoco_world_config {
   mujoco_rope_config rope;
   mujoco_arm_config main = default_arm("main", Eigen::Vector3d(0, 0, 0), 0.0);
-  mujoco_arm_config helper = default_arm("helper", Eigen::Vector3d(1.2, 0, 0), 3.14159265358979323846);
-  bool with_arms = true;      ///< false: the rope alone on the table
-  double timestep = 0.004;    ///< [s] (measured: docs/simulation.md, "Solver")
-  int solver_iterations = 30;  ///< solver iterations per step
-  std::string solver = "Newton";        ///< MuJoCo solver: Newton, CG or PGS
-  std::string integrator = "Euler";     ///< MuJoCo integrator: Euler, implicit or RK4
-  std::string cone = "pyramidal";       ///< friction cone: pyramidal or elliptic
+  mujoco_arm_config helper =
+      default_arm("helper", Eigen::Vector3d(1.2, 0, 0), 3.14159265358979323846);
+  bool with_arms = true;             ///< false: the rope alone on the table
+  double timestep = 0.004;           ///< [s] (measured: docs/simulation.md, "Solver")
+  int solver_iterations = 30;        ///< solver iterations per step
+  std::string solver = "Newton";     ///< MuJoCo solver: Newton, CG or PGS
+  std::string integrator = "Euler";  ///< MuJoCo integrator: Euler, implicit or RK4
+  std::string cone = "pyramidal";    ///< friction cone: pyramidal or elliptic
   /// Contact softness (MuJoCo solref time constant [s]); at least twice the time step.
   double contact_timeconst = 0.008;
   double table_friction = 0.6;    ///< table surface (MuJoCo takes the larger of two geoms')
@@ -105,7 +106,8 @@ inline void validate(const mujoco_world_config& c) {
   using detail::mj::bad;
   using detail::mj::pos;
   const mujoco_rope_config& r = c.rope;
-  if (!pos(r.length)) bad("rope.length", "must be a positive length, got " + std::to_string(r.length));
+  if (!pos(r.length))
+    bad("rope.length", "must be a positive length, got " + std::to_string(r.length));
   if (!pos(r.diameter)) bad("rope.diameter", "must be positive, got " + std::to_string(r.diameter));
   if (r.links < 3 || r.links > 1000)
     bad("rope.links", "must be in 3..1000, got " + std::to_string(r.links));
@@ -119,7 +121,8 @@ inline void validate(const mujoco_world_config& c) {
     bad("rope.bending_damping", "must be >= 0");
   if (!(std::isfinite(r.friction) && r.friction >= 0)) bad("rope.friction", "must be >= 0");
   if (!(std::isfinite(r.set_time) && r.set_time >= 0)) bad("rope.set_time", "must be >= 0");
-  if (!(std::isfinite(r.drop_height) && r.drop_height >= 0)) bad("rope.drop_height", "must be >= 0");
+  if (!(std::isfinite(r.drop_height) && r.drop_height >= 0))
+    bad("rope.drop_height", "must be >= 0");
   if (!pos(c.timestep) || c.timestep > 0.01) bad("timestep", "must be in (0, 0.01] s");
   if (c.solver_iterations < 1) bad("solver_iterations", "must be at least 1");
   if (c.solver != "Newton" && c.solver != "CG" && c.solver != "PGS")
@@ -132,7 +135,8 @@ inline void validate(const mujoco_world_config& c) {
     bad("contact_timeconst", "must be at least twice the time step");
   if (!(c.weld_timeconst >= 2 * c.timestep))
     bad("weld_timeconst", "must be at least twice the time step");
-  if (!(std::isfinite(c.table_friction) && c.table_friction >= 0)) bad("table_friction", "must be >= 0");
+  if (!(std::isfinite(c.table_friction) && c.table_friction >= 0))
+    bad("table_friction", "must be >= 0");
   if (!pos(c.lost_grasp_distance)) bad("lost_grasp_distance", "must be positive");
   if (!pos(c.collision_depth)) bad("collision_depth", "must be positive");
   for (const mujoco_arm_config* a : {&c.main, &c.helper}) {
@@ -141,8 +145,10 @@ inline void validate(const mujoco_world_config& c) {
     if (!pos(g.open_width) || !pos(g.finger_length) || !pos(g.finger_width) ||
         !pos(g.finger_thickness) || !(g.below_tcp >= 0) || !pos(g.stroke_time))
       bad(w + ".gripper", "finger sizes, opening and stroke time must be positive");
-    if (!(g.open_width > r.diameter)) bad(w + ".gripper.open_width", "must exceed the rope diameter");
-    if (!pos(a->radius_base) || !pos(a->radius_upper) || !pos(a->radius_fore) || !pos(a->radius_wrist))
+    if (!(g.open_width > r.diameter))
+      bad(w + ".gripper.open_width", "must exceed the rope diameter");
+    if (!pos(a->radius_base) || !pos(a->radius_upper) || !pos(a->radius_fore) ||
+        !pos(a->radius_wrist))
       bad(w + ".radius_*", "link radii must be positive");
     if (!a->initial.allFinite()) bad(w + ".initial", "joint values must be finite");
     (void)pa10_chain(a->kinematics);  // throws invalid_kinematics naming the joint

@@ -48,8 +48,8 @@ inline void arm_mjcf(std::ostringstream& os, const mujoco_arm_config& a, int own
     const dh_joint& j = ch.joint(i);
     const Eigen::Isometry3d body =
         parent_to_joint * Eigen::AngleAxisd(j.offset, Eigen::Vector3d::UnitZ());
-    os << std::string(static_cast<std::size_t>(4 + 2 * i), ' ') << "<body name=\"" << n
-       << "_link" << i + 1 << "\" " << pose(body) << ">\n";
+    os << std::string(static_cast<std::size_t>(4 + 2 * i), ' ') << "<body name=\"" << n << "_link"
+       << i + 1 << "\" " << pose(body) << ">\n";
     os << "      <joint name=\"" << n << "_j" << i + 1 << "\" type=\"hinge\" axis=\"0 0 "
        << num(j.sign) << "\" range=\"" << num(j.lower) << " " << num(j.upper)
        << "\" limited=\"true\"/>\n";
@@ -57,14 +57,14 @@ inline void arm_mjcf(std::ostringstream& os, const mujoco_arm_config& a, int own
     const Eigen::Vector3d end(j.a, 0, j.d);  // next frame's origin before Rz(theta)
     if (radius[i] > 0 && end.norm() > 0) {
       // Link 1 starts above the table so that the column standing on it is no contact.
-      const Eigen::Vector3d start = i == 0 ? Eigen::Vector3d(0, 0, radius[i] + 0.01)
-                                           : Eigen::Vector3d::Zero();
+      const Eigen::Vector3d start =
+          i == 0 ? Eigen::Vector3d(0, 0, radius[i] + 0.01) : Eigen::Vector3d::Zero();
       os << "      <geom name=\"" << n << "_link" << i + 1 << "\" type=\"capsule\" size=\""
          << num(radius[i]) << "\" fromto=\"" << vec(start) << " " << vec(end) << "\"" << col
          << " rgba=\"0.85 0.85 0.8 1\"/>\n";
     }
-    parent_to_joint = Eigen::Translation3d(end) *
-                      Eigen::AngleAxisd(j.alpha, Eigen::Vector3d::UnitX());
+    parent_to_joint =
+        Eigen::Translation3d(end) * Eigen::AngleAxisd(j.alpha, Eigen::Vector3d::UnitX());
   }
   // The hand: flange * tool; palm above the fingers, two fingers sliding along tool y.
   const mujoco_gripper_config& g = a.gripper;
@@ -74,16 +74,16 @@ inline void arm_mjcf(std::ostringstream& os, const mujoco_arm_config& a, int own
   os << "      <body name=\"" << n << "_hand\" " << pose(hand) << ">\n";
   os << "        <inertial pos=\"0 0 0\" mass=\"0.5\" diaginertia=\"0.002 0.002 0.002\"/>\n";
   if (palm_bottom > palm_top)
-    os << "        <geom name=\"" << n << "_palm\" type=\"box\" size=\""
-       << num(g.finger_width) << " " << num(g.open_width / 2 + g.finger_thickness) << " "
+    os << "        <geom name=\"" << n << "_palm\" type=\"box\" size=\"" << num(g.finger_width)
+       << " " << num(g.open_width / 2 + g.finger_thickness) << " "
        << num((palm_bottom - palm_top) / 2) << "\" pos=\"0 0 " << num((palm_top + palm_bottom) / 2)
        << "\"" << col << " rgba=\"0.3 0.3 0.35 1\"/>\n";
   os << "        <site name=\"" << n << "_tcp\" size=\"0.004\"/>\n";
   for (int f = 0; f < 2; ++f) {
     const double side = f == 0 ? 1.0 : -1.0;
     os << "        <body name=\"" << n << "_finger" << f << "\" pos=\"0 0 0\">\n";
-    os << "          <joint name=\"" << n << "_f" << f << "\" type=\"slide\" axis=\"0 "
-       << num(side) << " 0\" range=\"0 " << num(g.open_width / 2) << "\" limited=\"true\"/>\n";
+    os << "          <joint name=\"" << n << "_f" << f << "\" type=\"slide\" axis=\"0 " << num(side)
+       << " 0\" range=\"0 " << num(g.open_width / 2) << "\" limited=\"true\"/>\n";
     os << "          <inertial pos=\"0 0 0\" mass=\"0.05\" diaginertia=\"1e-5 1e-5 1e-5\"/>\n";
     const double zc = (palm_bottom + g.below_tcp) / 2, hz = (g.below_tcp - palm_bottom) / 2;
     os << "          <geom name=\"" << n << "_finger" << f << "\" type=\"box\" size=\""
@@ -130,13 +130,12 @@ inline void arm_mjcf(std::ostringstream& os, const mujoco_arm_config& a, int own
   os << "  <geom name=\"table\" type=\"plane\" size=\"2 2 0.01\" friction=\""
      << num(c.table_friction) << " 0.005 0.0001\" contype=\"" << table_bit << "\" conaffinity=\""
      << (table_bit | main_bit | helper_bit | rope_bit) << "\" rgba=\"0.47 0.5 0.55 1\"/>\n";
-  const std::string rope_geom = "type=\"capsule\" size=\"" + num(rad) + "\" mass=\"" +
-                                num(r.mass / n) + "\" friction=\"" + num(r.friction) +
-                                " 0.005 0.0001\" contype=\"" + std::to_string(rope_bit) +
-                                "\" conaffinity=\"" + std::to_string(rope_bit | table_bit) +
-                                "\" rgba=\"0.8 0.27 0.18 1\"";
-  const std::string ball = "type=\"ball\" stiffness=\"" + num(k_spring) + "\" damping=\"" +
-                           num(b_damp) + "\"";
+  const std::string rope_geom =
+      "type=\"capsule\" size=\"" + num(rad) + "\" mass=\"" + num(r.mass / n) + "\" friction=\"" +
+      num(r.friction) + " 0.005 0.0001\" contype=\"" + std::to_string(rope_bit) +
+      "\" conaffinity=\"" + std::to_string(rope_bit | table_bit) + "\" rgba=\"0.8 0.27 0.18 1\"";
+  const std::string ball =
+      "type=\"ball\" stiffness=\"" + num(k_spring) + "\" damping=\"" + num(b_damp) + "\"";
   // Root link: centred at its body origin, along +x.
   os << "  <body name=\"rope_" << root << "\" pos=\"0 0 " << num(rad + 0.1) << "\">\n";
   os << "    <freejoint name=\"rope_root\"/>\n";

@@ -17,15 +17,15 @@ namespace kpo {
 
 /// Parameters of `random_rope`. Defaults: the default rope in the default work area.
 struct random_rope_config {
-  double length = 0.8;                  ///< [m]
-  double radius = 0.004;                ///< [m]
+  double length = 0.8;                    ///< [m]
+  double radius = 0.004;                  ///< [m]
   Eigen::Vector2d area_min{0.35, -0.35};  ///< work area corner [m]
   Eigen::Vector2d area_max{0.85, 0.35};   ///< opposite corner [m]
-  double min_bend_radius = 0.04;  ///< [m] smallest radius of curvature
-  double clearance = 0.02;        ///< [m] least centre distance between non-neighbouring parts
-  double drop_height = 0.002;     ///< [m] the curve lies at z = radius + drop_height
-  double spacing = 0.005;         ///< [m] point spacing along the curve
-  int max_attempts = 5000;        ///< draws before giving up
+  double min_bend_radius = 0.04;          ///< [m] smallest radius of curvature
+  double clearance = 0.02;     ///< [m] least centre distance between non-neighbouring parts
+  double drop_height = 0.002;  ///< [m] the curve lies at z = radius + drop_height
+  double spacing = 0.005;      ///< [m] point spacing along the curve
+  int max_attempts = 5000;     ///< draws before giving up
 };
 
 /// A smooth random curve of `length` (points `spacing` apart from the start terminal), inside
@@ -80,8 +80,7 @@ struct random_rope_config {
       const auto ui = static_cast<std::size_t>(i);
       p[ui] = p[ui - 1] + ds * Eigen::Vector2d(std::cos(heading), std::sin(heading));
       ok = (p[ui].array() >= lo.array()).all() && (p[ui].array() <= hi.array()).all();
-      for (std::size_t k = 0; ok && k + sep <= ui; ++k)
-        ok = (p[k] - p[ui]).norm() >= c.clearance;
+      for (std::size_t k = 0; ok && k + sep <= ui; ++k) ok = (p[k] - p[ui]).norm() >= c.clearance;
     }
     if (!ok) continue;
     std::vector<Eigen::Vector3d> out;

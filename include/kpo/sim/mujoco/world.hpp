@@ -233,7 +233,8 @@ class mujoco_world {
       q[0] = c.x(), q[1] = c.y(), q[2] = c.z();
       q[3] = qr.w(), q[4] = qr.x(), q[5] = qr.y(), q[6] = qr.z();
     }
-    const Eigen::Matrix3d flip = Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Matrix3d flip =
+        Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     for (int k = 0; k < n; ++k) {
       if (k == root) continue;
       const int parent = k > root ? k - 1 : k + 1;
@@ -369,11 +370,11 @@ class mujoco_world {
                         " joint values, expected 7");
       for (int j = 0; j < 7; ++j)
         if (!std::isfinite(traj.q[k](j)))
-          return fail(motion_status::rejected, 0,
-                      "sample " + std::to_string(k) + " joint " + std::to_string(j + 1) +
-                          " is not finite");
-      if (!std::isfinite(traj.time[k]) || (k == 0 ? traj.time[k] != 0.0
-                                                  : !(traj.time[k] > traj.time[k - 1])))
+          return fail(
+              motion_status::rejected, 0,
+              "sample " + std::to_string(k) + " joint " + std::to_string(j + 1) + " is not finite");
+      if (!std::isfinite(traj.time[k]) ||
+          (k == 0 ? traj.time[k] != 0.0 : !(traj.time[k] > traj.time[k - 1])))
         return fail(motion_status::rejected, 0,
                     "time " + std::to_string(k) + " must be " +
                         (k == 0 ? std::string("0") : "after the previous sample"));
@@ -432,8 +433,8 @@ class mujoco_world {
         release_weld(static_cast<int>(a));
         s.qd.setZero();
         return fail(motion_status::lost_grasp, t,
-                    "the grasp of rope link " + std::to_string(s.grasped_before) +
-                        " slipped by " + std::to_string(e * 1000) + " mm");
+                    "the grasp of rope link " + std::to_string(s.grasped_before) + " slipped by " +
+                        std::to_string(e * 1000) + " mm");
       }
     }
     for (int j = 0; j < 7; ++j) s.q(j) = traj.q[last](j);
@@ -486,7 +487,8 @@ class mujoco_world {
       const Eigen::Vector3d lc = tool.inverse() * c;
       const double dist = (c - tool.translation()).norm();
       nearest = std::min(nearest, dist);
-      const bool between = std::abs(lc.y()) <= open && std::abs(lc.x()) <= g.finger_width / 2 + rad &&
+      const bool between = std::abs(lc.y()) <= open &&
+                           std::abs(lc.x()) <= g.finger_width / 2 + rad &&
                            lc.z() <= g.below_tcp + rad && lc.z() >= -g.finger_length + rad;
       if (between && dist < best) {
         best = dist;
@@ -524,7 +526,8 @@ class mujoco_world {
     pa10::joint_vector q = pa10::joint_vector::Zero(), qd = pa10::joint_vector::Zero();
     double finger = 0, finger_vel = 0;
     int grasped = -1, grasped_before = -1;
-    Eigen::Vector3d point_in_link = Eigen::Vector3d::Zero(), point_in_tool = Eigen::Vector3d::Zero();
+    Eigen::Vector3d point_in_link = Eigen::Vector3d::Zero(),
+                    point_in_tool = Eigen::Vector3d::Zero();
   };
 
   [[nodiscard]] int arm_count() const noexcept { return cfg_.with_arms ? 2 : 0; }
@@ -625,8 +628,8 @@ class mujoco_world {
       const int o1 = owner_[idx(c.geom1)], o2 = owner_[idx(c.geom2)];
       const bool arm1 = o1 == 0 || o1 == 1, arm2 = o2 == 0 || o2 == 1;
       if (!arm1 && !arm2) continue;
-      const bool hit = (arm1 && arm2 && o1 != o2) || (arm1 && o2 == table_owner) ||
-                       (arm2 && o1 == table_owner);
+      const bool hit =
+          (arm1 && arm2 && o1 != o2) || (arm1 && o2 == table_owner) || (arm2 && o1 == table_owner);
       if (!hit) continue;
       const char* n1 = mj_id2name(m, mjOBJ_GEOM, c.geom1);
       const char* n2 = mj_id2name(m, mjOBJ_GEOM, c.geom2);
