@@ -23,7 +23,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 # --- the library: header-only, warnings stay off the exported target -----------------------
 # The library target is kpo_lib (exported as kpo::kpo) so that the name `kpo` is free for the
-# command-line tool, as SPEC §10 asks.
+# command-line tool (docs/cli.md).
 add_library(kpo_lib INTERFACE)
 add_library(kpo::kpo ALIAS kpo_lib)
 set_target_properties(kpo_lib PROPERTIES EXPORT_NAME kpo)
@@ -89,16 +89,21 @@ endif()
 
 # --- install and export --------------------------------------------------------------------
 set(KPO_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/kpo)
-set(_kpo_install_targets kpo_lib)
-if(KPO_HAVE_PNG)
-  list(APPEND _kpo_install_targets kpo_png)
-endif()
-if(KPO_HAVE_JSON)
-  list(APPEND _kpo_install_targets kpo_json)
-endif()
-install(TARGETS ${_kpo_install_targets} EXPORT kpoTargets)
+install(TARGETS kpo_lib EXPORT kpoTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT kpoTargets NAMESPACE kpo:: DESTINATION ${KPO_CMAKE_DIR})
+# Each optional target is a package component with its own export file, so that a consumer's
+# find_package(kpo) looks for libpng, nlohmann_json or MuJoCo only when it asks for that
+# component (cmake/kpoConfig.cmake.in; docs/architecture.md#cmake-targets).
+set(KPO_BUILT_COMPONENTS "")
+foreach(_kpo_comp IN ITEMS png json mujoco)
+  if(TARGET kpo_${_kpo_comp})
+    install(TARGETS kpo_${_kpo_comp} EXPORT kpo-${_kpo_comp}-targets)
+    install(EXPORT kpo-${_kpo_comp}-targets NAMESPACE kpo:: DESTINATION ${KPO_CMAKE_DIR}
+            FILE kpo-${_kpo_comp}-targets.cmake)
+    list(APPEND KPO_BUILT_COMPONENTS ${_kpo_comp})
+  endif()
+endforeach()
 configure_package_config_file(cmake/kpoConfig.cmake.in
   ${PROJECT_BINARY_DIR}/kpoConfig.cmake INSTALL_DESTINATION ${KPO_CMAKE_DIR})
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/kpoConfigVersion.cmake

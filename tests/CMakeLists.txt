@@ -88,13 +88,51 @@ add_test(NAME package.install
 set_tests_properties(package.install PROPERTIES FIXTURES_SETUP kpo_installed LABELS package)
 add_test(NAME package.find_package
   COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test
-          ${CMAKE_CURRENT_SOURCE_DIR}/package ${CMAKE_CURRENT_BINARY_DIR}/package-build
+          ${CMAKE_CURRENT_SOURCE_DIR}/package/core ${CMAKE_CURRENT_BINARY_DIR}/package-build
           --build-generator ${CMAKE_GENERATOR}
           --build-options -DCMAKE_PREFIX_PATH=${CMAKE_CURRENT_BINARY_DIR}/package-prefix
                           -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
           --test-command kpo_consumer)
 set_tests_properties(package.find_package PROPERTIES FIXTURES_REQUIRED kpo_installed
                      LABELS package)
+# The components (kpo::png, kpo::json, kpo::mujoco when built) and a clear error for one that
+# cannot be had; tests/package/*/CMakeLists.txt say what each checks.
+if(TARGET kpo_png AND TARGET kpo_json)
+  if(TARGET kpo_mujoco)
+    set(_kpo_expect_mujoco ON)
+  else()
+    set(_kpo_expect_mujoco OFF)
+  endif()
+  add_test(NAME package.components
+    COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test
+            ${CMAKE_CURRENT_SOURCE_DIR}/package/components
+            ${CMAKE_CURRENT_BINARY_DIR}/package-build-components
+            --build-generator ${CMAKE_GENERATOR}
+            --build-options -DCMAKE_PREFIX_PATH=${CMAKE_CURRENT_BINARY_DIR}/package-prefix
+                            -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+                            -DKPO_EXPECT_MUJOCO=${_kpo_expect_mujoco}
+            --test-command kpo_consumer_components)
+  set_tests_properties(package.components PROPERTIES FIXTURES_REQUIRED kpo_installed
+                       LABELS package)
+endif()
+set(_kpo_cases "png|needs PNG, which was not found" "opencv|has no component 'opencv'")
+if(NOT TARGET kpo_mujoco)
+  list(APPEND _kpo_cases "mujoco|built without the 'mujoco' component")
+endif()
+foreach(_kpo_case IN LISTS _kpo_cases)
+  string(REPLACE "|" ";" _kpo_case "${_kpo_case}")
+  list(GET _kpo_case 0 _kpo_ask)
+  list(GET _kpo_case 1 _kpo_message)
+  string(REPLACE " " "[ \n]+" _kpo_message "${_kpo_message}")  # CMake wraps long messages
+  add_test(NAME package.missing_component.${_kpo_ask}
+    COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/package/missing
+            -B ${CMAKE_CURRENT_BINARY_DIR}/package-build-missing-${_kpo_ask}
+            -G ${CMAKE_GENERATOR} -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+            -DCMAKE_PREFIX_PATH=${CMAKE_CURRENT_BINARY_DIR}/package-prefix -DKPO_ASK=${_kpo_ask})
+  set_tests_properties(package.missing_component.${_kpo_ask} PROPERTIES
+                       FIXTURES_REQUIRED kpo_installed LABELS package
+                       PASS_REGULAR_EXPRESSION "${_kpo_message}")
+endforeach()
 
 # Command-line tests of the kpo tool: tests/cli/*.cmake call
 #   kpo_cli_test(NAME <name> EXIT <code> [STDOUT <regex>] [STDERR <regex>] [STDIN <file>]
