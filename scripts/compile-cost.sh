@@ -15,8 +15,8 @@
 #                    clang's -ftime-trace, which writes unitN.json next to the object
 #   HEADER...        headers to time instead of the default set (e.g. kpo/robot/pa10.hpp)
 #
-# Runs one compiler at a time (the machine is shared); without --keep nothing is written outside
-# a temporary directory, which is removed at exit.
+# Runs one compiler at a time (the machine is shared), the units round robin; without --keep
+# nothing is written outside a temporary directory, which is removed at exit.
 set -euo pipefail
 
 cxx=g++
@@ -74,29 +74,35 @@ compile() {  # compile <tu> [extra flags...]
 
 median() {
   sort -g | awk '{ v[NR] = $1 }
-    END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'
+    END { printf "%.2f\n", (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'
 }
 
-declare -A secs wall
+declare -A cpus walls secs wall
 TIMEFORMAT="%3U %3S %3R"
 i=0
 for h in "${headers[@]}"; do
   i=$((i + 1))
-  tu="$tmp/unit$i.cpp"
-  printf '#include <%s>\n' "$h" >"$tu"
-  samples=()
-  walls=()
-  for ((r = 0; r < runs; r++)); do
-    if ! { time compile "$tu" 2>"$tmp/err"; } 2>"$tmp/time"; then
+  printf '#include <%s>\n' "$h" >"$tmp/unit$i.cpp"
+done
+# Round robin: run r of every unit before run r+1 of any, so that a change in the machine's load
+# during the run affects every unit alike and the ratios stay comparable.
+for ((r = 0; r < runs; r++)); do
+  i=0
+  for h in "${headers[@]}"; do
+    i=$((i + 1))
+    if ! { time compile "$tmp/unit$i.cpp" 2>"$tmp/err"; } 2>"$tmp/time"; then
       echo "compile-cost.sh: <$h> does not compile:" >&2; head -20 "$tmp/err" >&2; exit 1
     fi
     read -r u s w <"$tmp/time"
-    samples+=("$(awk -v u="$u" -v s="$s" 'BEGIN { printf "%.2f", u + s }')")
-    walls+=("$w")
+    cpus[$h]+="$(awk -v u="$u" -v s="$s" 'BEGIN { printf "%.2f", u + s }') "
+    walls[$h]+="$w "
   done
-  secs[$h]=$(printf '%s\n' "${samples[@]}" | median)
-  wall[$h]=$(printf '%s\n' "${walls[@]}" | median)
-  echo "  <$h>: cpu ${samples[*]} s, wall ${walls[*]} s" >&2
+  echo "  run $((r + 1)) of $runs done" >&2
+done
+for h in "${headers[@]}"; do
+  secs[$h]=$(printf '%s\n' ${cpus[$h]} | median)
+  wall[$h]=$(printf '%s\n' ${walls[$h]} | median)
+  echo "  <$h>: cpu ${cpus[$h]}s, wall ${walls[$h]}s" >&2
 done
 
 base="${secs[Eigen/Dense]:-}"
