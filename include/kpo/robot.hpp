@@ -9,5 +9,6 @@
 #include "kpo/robot/joint_path.hpp"
 #include "kpo/robot/numeric_ik.hpp"
 #include "kpo/robot/pa10.hpp"
+#include "kpo/robot/recording_backend.hpp"
 #include "kpo/robot/serial_chain.hpp"
 #include "kpo/robot/srs_ik.hpp"

@@ -214,3 +214,61 @@ TEST_CASE("joint paths: unreachable poses and bad input", "[robot][error]") {
   tr.time = {0.0};
   CHECK_THROWS_AS(kpo::check_joint_path(arm, tr), kpo::invalid_kinematics);
 }
+
+TEST_CASE("plan_joint_path over any Kinematics model: a numeric PA10 along a table-top sweep",
+          "[robot][joint_path]") {
+  // The PA10's DH chain without its closed form: dls_kinematics tracks the path sample by
+  // sample from the start configuration.
+  kpo::pa10_parameters p = kpo::pa10_parameters::spec();
+  p.tool.translation() = Eigen::Vector3d(0, 0, 0.10);
+  const kpo::pa10 closed(p);
+  const kpo::dls_kinematics<kpo::serial_chain<7>> numeric(kpo::pa10_chain(p));
+  const std::vector<Eigen::Isometry3d> poses =
+      sweep({0.45, -0.2, 0.05}, {0.65, 0.2, 0.15}, 30 * deg, 120 * deg, 12);
+  kpo::srs_ik_options mm;
+  mm.policy = kpo::srs_policy::max_margin;
+  const kpo::srs_ik_result s = closed.solve(poses[0], mm);
+  REQUIRE(s.ok());
+  kpo::joint_path_options opt;
+  opt.start = Eigen::VectorXd(s.q);
+  const kpo::joint_path_result r = kpo::plan_joint_path(numeric, poses, opt);
+  REQUIRE(r.ok());
+  const kpo::joint_trajectory& t = r.trajectory;
+  REQUIRE(t.q.size() == t.time.size());
+  CHECK(t.q[0].size() == 7);
+  CHECK((t.q[0] - *opt.start).cwiseAbs().maxCoeff() < 1e-6);
+  const kpo::trajectory_check c = kpo::check_trajectory(numeric, t, poses);
+  CHECK(c.within_limits);
+  CHECK(c.within_speeds);
+  CHECK(c.max_joint_step <= opt.max_joint_step);
+  CHECK(c.max_position_error < 1e-8);
+  CHECK(c.max_rotation_error < 1e-8);
+  // the same check through the closed-form model's forward kinematics
+  CHECK(kpo::check_trajectory(closed, t, poses).max_position_error < 1e-8);
+  // an unreachable pose stops the path at its waypoint
+  std::vector<Eigen::Isometry3d> far = poses;
+  far.push_back(kpo::hand_down_pose({1.6, 0, 0.1}, 0));
+  const kpo::joint_path_result f = kpo::plan_joint_path(numeric, far, opt);
+  CHECK(!f.ok());
+  CHECK(f.failed_waypoint == far.size() - 1);
+  // a start of the wrong size is named
+  kpo::joint_path_options bad;
+  bad.start = Eigen::VectorXd::Zero(6);
+  CHECK_THROWS_WITH(kpo::plan_joint_path(numeric, poses, bad),
+                    Catch::Contains("expected 7 joint values, got 6"));
+}
+
+TEST_CASE("check_trajectory names limit violations and speed excess", "[robot][joint_path]") {
+  const kpo::pa10 arm;
+  kpo::joint_trajectory t;
+  t.q = {Eigen::VectorXd::Zero(7), Eigen::VectorXd::Zero(7)};
+  t.q[1](3) = 2.6;  // joint 4 beyond 137°
+  t.time = {0.0, 0.1};
+  const kpo::trajectory_check c = kpo::check_trajectory(arm, t);
+  CHECK(!c.within_limits);
+  CHECK_THAT(c.limit_violation, Catch::StartsWith("sample 1: joint 4 = 2.6"));
+  CHECK(!c.within_speeds);
+  CHECK(c.max_speed_ratio == Approx(2.6 / 2.0 / 0.1));
+  t.time = {0.0};
+  CHECK_THROWS_WITH(kpo::check_trajectory(arm, t), Catch::Contains("2 samples but 1 times"));
+}

@@ -1,7 +1,7 @@
 /// @file
 /// The robot-backend policy: what the manipulation layer needs of one arm's controller, at
 /// joint level, so that a real controller, a simulated arm or a recorder plugs in alike.
-/// See docs/concepts/robot-backend.md.
+/// See docs/manipulation.md.
 #pragma once
 
 #include <Eigen/Core>

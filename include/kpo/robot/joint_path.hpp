@@ -10,12 +10,17 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <concepts>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <span>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "kpo/core/error.hpp"
+#include "kpo/robot/concepts.hpp"
 #include "kpo/robot/ik_result.hpp"
 #include "kpo/robot/pa10.hpp"
 #include "kpo/robot/srs_ik.hpp"
@@ -48,14 +53,15 @@ struct joint_path_options {
   double min_sample_time = 0.0;  ///< lower bound of the time between samples [s]
   /// The arm's current configuration: among start configurations of similar margin
   /// (≥ half the best), the one nearest to it is taken.
-  std::optional<Eigen::Matrix<double, 7, 1>> start;
+  std::optional<Eigen::VectorXd> start;
 };
 
-/// A joint trajectory: joints at increasing times, moving linearly in joint space between
-/// samples. `waypoints[i]` is the sample index of input pose i.
+/// A joint trajectory of an arm with any number of joints: joints at increasing times, moving
+/// linearly in joint space between samples (`q[k](j)` is joint j at sample k, `q[k].size()` the
+/// joint count). `waypoints[i]` is the sample index of input pose i.
 struct joint_trajectory {
-  std::vector<double> time;                    ///< [s], time[0] = 0
-  std::vector<Eigen::Matrix<double, 7, 1>> q;  ///< [rad]
+  std::vector<double> time;        ///< [s], time[0] = 0
+  std::vector<Eigen::VectorXd> q;  ///< [rad]
   std::vector<std::size_t> waypoints;
 };
 
@@ -110,6 +116,52 @@ inline void check_rigid_pose(const Eigen::Isometry3d& t, std::size_t i) {
                               " is not a finite rigid transform");
 }
 
+// The path through `poses` sampled at the options' spacing (linear position, slerp rotation),
+// and the sample index of every pose.
+inline std::pair<std::vector<Eigen::Isometry3d>, std::vector<std::size_t>> sample_path(
+    std::span<const Eigen::Isometry3d> poses, const joint_path_options& opt) {
+  std::vector<Eigen::Isometry3d> samples{poses[0]};
+  std::vector<std::size_t> waypoint_sample{0};
+  for (std::size_t i = 1; i < poses.size(); ++i) {
+    const Eigen::Isometry3d& a = poses[i - 1];
+    const Eigen::Isometry3d& b = poses[i];
+    const Eigen::Quaterniond qa(a.linear()), qb(b.linear());
+    const double dist = (b.translation() - a.translation()).norm();
+    const double ang = qa.angularDistance(qb);
+    const int m = std::max(1, static_cast<int>(std::ceil(std::max(dist / opt.max_position_step,
+                                                                  ang / opt.max_rotation_step))));
+    for (int j = 1; j <= m; ++j) {
+      const double s = static_cast<double>(j) / m;
+      Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+      t.linear() = qa.slerp(s, qb).toRotationMatrix();
+      t.translation() = (1 - s) * a.translation() + s * b.translation();
+      samples.push_back(t);
+    }
+    waypoint_sample.push_back(samples.size() - 1);
+  }
+  return {std::move(samples), std::move(waypoint_sample)};
+}
+
+// Times from the speeds: each sample step lasts max_i |Δq_i| / (speed_scale·max_speed_i).
+inline void time_from_speeds(joint_trajectory& tr, const Eigen::VectorXd& vmax,
+                             const joint_path_options& opt) {
+  tr.time.assign(tr.q.size(), 0.0);
+  for (std::size_t k = 1; k < tr.q.size(); ++k) {
+    const double dt =
+        ((tr.q[k] - tr.q[k - 1]).cwiseAbs().cwiseQuotient(opt.speed_scale * vmax)).maxCoeff();
+    tr.time[k] = tr.time[k - 1] + std::max(dt, opt.min_sample_time);
+  }
+}
+
+inline void check_path_options(const joint_path_options& opt) {
+  if (!(opt.max_position_step > 0) || !(opt.max_rotation_step > 0) || !(opt.max_joint_step > 0))
+    raise<invalid_kinematics>("joint path steps must be positive");
+  if (!(opt.speed_scale > 0 && opt.speed_scale <= 1))
+    raise<invalid_kinematics>("speed_scale must be in (0, 1]");
+  if (!(opt.min_sample_time >= 0) || !std::isfinite(opt.min_sample_time))
+    raise<invalid_kinematics>("min_sample_time must be a non-negative number");
+}
+
 }  // namespace detail
 
 /// Plans a joint trajectory through `poses` (the hand poses of the robot commands, in order)
@@ -135,35 +187,13 @@ inline void check_rigid_pose(const Eigen::Isometry3d& t, std::size_t i) {
                                                        const joint_path_options& opt = {}) {
   using vec7 = Eigen::Matrix<double, 7, 1>;
   if (poses.empty()) detail::raise<invalid_kinematics>("joint path needs at least one pose");
-  if (!(opt.max_position_step > 0) || !(opt.max_rotation_step > 0) || !(opt.max_joint_step > 0))
-    detail::raise<invalid_kinematics>("joint path steps must be positive");
-  if (!(opt.speed_scale > 0 && opt.speed_scale <= 1))
-    detail::raise<invalid_kinematics>("speed_scale must be in (0, 1]");
-  if (!(opt.min_sample_time >= 0) || !std::isfinite(opt.min_sample_time))
-    detail::raise<invalid_kinematics>("min_sample_time must be a non-negative number");
+  detail::check_path_options(opt);
   if (opt.start) arm.chain().check_joints(*opt.start);
   for (std::size_t i = 0; i < poses.size(); ++i) detail::check_rigid_pose(poses[i], i);
+  const auto samples_and_waypoints = detail::sample_path(poses, opt);
+  const std::vector<Eigen::Isometry3d>& samples = samples_and_waypoints.first;
+  const std::vector<std::size_t>& waypoint_sample = samples_and_waypoints.second;
 
-  // Samples along the path.
-  std::vector<Eigen::Isometry3d> samples{poses[0]};
-  std::vector<std::size_t> waypoint_sample{0};
-  for (std::size_t i = 1; i < poses.size(); ++i) {
-    const Eigen::Isometry3d& a = poses[i - 1];
-    const Eigen::Isometry3d& b = poses[i];
-    const Eigen::Quaterniond qa(a.linear()), qb(b.linear());
-    const double dist = (b.translation() - a.translation()).norm();
-    const double ang = qa.angularDistance(qb);
-    const int m = std::max(1, static_cast<int>(std::ceil(std::max(dist / opt.max_position_step,
-                                                                  ang / opt.max_rotation_step))));
-    for (int j = 1; j <= m; ++j) {
-      const double s = static_cast<double>(j) / m;
-      Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-      t.linear() = qa.slerp(s, qb).toRotationMatrix();
-      t.translation() = (1 - s) * a.translation() + s * b.translation();
-      samples.push_back(t);
-    }
-    waypoint_sample.push_back(samples.size() - 1);
-  }
   const std::size_t ns = samples.size();
   const srs_ik& ik = arm.analytic();
   const vec7 lo = arm.lower_limits(), hi = arm.upper_limits(), vmax = arm.max_speeds();
@@ -248,13 +278,13 @@ inline void check_rigid_pose(const Eigen::Isometry3d& t, std::size_t i) {
     double m = 1.0;
     for (const vec7& q : qs) m = std::min(m, ik.margin(q));
     res.min_margin = m;
-    res.trajectory.q = std::move(qs);
+    res.trajectory.q.assign(qs.begin(), qs.end());
     done.emplace_back(m, std::move(res));
     have = true;
   }
   if (!have) {
     out.status = ik_status::joint_limits;
-    out.failed_waypoint = std::min(furthest + 1, poses.size() - 1);
+    out.failed_waypoint = std::min(furthest, poses.size() - 1);
     if (starts.empty()) out.failed_waypoint = 0;
     return out;
   }
@@ -275,15 +305,8 @@ inline void check_rigid_pose(const Eigen::Isometry3d& t, std::size_t i) {
     }
   }
   out = std::move(done[pick].second);
-  // Times from the speeds.
-  joint_trajectory& tr = out.trajectory;
-  tr.waypoints = waypoint_sample;
-  tr.time.assign(tr.q.size(), 0.0);
-  for (std::size_t k = 1; k < tr.q.size(); ++k) {
-    const double dt =
-        ((tr.q[k] - tr.q[k - 1]).cwiseAbs().cwiseQuotient(opt.speed_scale * vmax)).maxCoeff();
-    tr.time[k] = tr.time[k - 1] + std::max(dt, opt.min_sample_time);
-  }
+  out.trajectory.waypoints = waypoint_sample;
+  detail::time_from_speeds(out.trajectory, vmax, opt);
   return out;
 }
 
@@ -360,6 +383,141 @@ inline void check_rigid_pose(const Eigen::Isometry3d& t, std::size_t i) {
     }
   }
   return rep;
+}
+
+/// Plans a joint trajectory through `poses` for any `Kinematics` model `arm` (the PA10 has the
+/// closed-form overload above, which looks ahead over branches and arm angles; this one has
+/// only what the concept offers). The path is sampled as for the PA10; the first sample is
+/// solved from `opt.start` (or the middle of the joint limits), every later one from the
+/// previous solution (`arm.inverse(pose, seed)`, which continues the seed), and a step larger
+/// than `max_joint_step` rejects the path. Times follow from the speeds as for the PA10;
+/// `branch` and `yaw_flipped` are left at their defaults, `min_margin` is the smallest distance
+/// of a joint to its limits over the limit range.
+/// @throws invalid_kinematics as the PA10 overload.
+template <Kinematics K>
+  requires(!std::same_as<K, pa10>)
+[[nodiscard]] joint_path_result plan_joint_path(const K& arm,
+                                                std::span<const Eigen::Isometry3d> poses,
+                                                const joint_path_options& opt = {}) {
+  using jv = typename K::joint_vector;
+  if (poses.empty()) detail::raise<invalid_kinematics>("joint path needs at least one pose");
+  detail::check_path_options(opt);
+  for (std::size_t i = 0; i < poses.size(); ++i) detail::check_rigid_pose(poses[i], i);
+  const jv lo = arm.lower_limits(), hi = arm.upper_limits(), vmax = arm.max_speeds();
+  const auto n = static_cast<Eigen::Index>(arm.dof());
+  jv seed = 0.5 * (lo + hi);
+  if (opt.start) {
+    if (opt.start->size() != n)
+      detail::raise<invalid_kinematics>("expected " + std::to_string(n) + " joint values, got " +
+                                        std::to_string(opt.start->size()));
+    seed = *opt.start;
+  }
+  const auto [samples, waypoint_sample] = detail::sample_path(poses, opt);
+  joint_path_result out;
+  std::vector<Eigen::VectorXd> qs;
+  qs.reserve(samples.size());
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const ik_result<jv> r = arm.inverse(samples[k], k == 0 ? seed : jv(qs.back()));
+    const bool jump = r.ok() && k > 0 &&
+                      (Eigen::VectorXd(r.q) - qs.back()).cwiseAbs().maxCoeff() > opt.max_joint_step;
+    if (!r.ok() || jump) {
+      out.status = r.ok() ? ik_status::joint_limits : r.status;
+      std::size_t wp = 0;
+      while (wp + 1 < waypoint_sample.size() && waypoint_sample[wp] < k) ++wp;
+      out.failed_waypoint = wp;
+      return out;
+    }
+    qs.emplace_back(r.q);
+  }
+  double m = 1.0;
+  for (const Eigen::VectorXd& q : qs)
+    for (Eigen::Index j = 0; j < n; ++j)
+      if (hi(j) > lo(j)) m = std::min(m, 2 * std::min(q(j) - lo(j), hi(j) - q(j)) / (hi(j) - lo(j)));
+  out.status = ik_status::success;
+  out.min_margin = m;
+  out.trajectory.q = std::move(qs);
+  out.trajectory.waypoints = waypoint_sample;
+  detail::time_from_speeds(out.trajectory, Eigen::VectorXd(vmax), opt);
+  return out;
+}
+
+/// What a trajectory of any `ForwardKinematics` model does at its samples: limits, speeds, the
+/// largest joint step, and, with `poses` (one per waypoint), how far forward kinematics at the
+/// waypoint samples is from the commanded poses.
+struct trajectory_check {
+  bool within_limits = true;     ///< every sample within the limits (+1e-9)
+  double max_speed_ratio = 0.0;  ///< max over steps and joints of |Δq_j|/Δt / max speed_j
+  bool within_speeds = true;     ///< max_speed_ratio ≤ 1 (+1e-9)
+  double max_joint_step = 0.0;   ///< largest |Δq_j| between samples [rad]
+  double max_position_error = 0.0;  ///< at the waypoints [m]
+  double max_rotation_error = 0.0;  ///< at the waypoints [rad]
+  std::size_t worst_waypoint = 0;   ///< where the position error is largest
+  /// Names the first sample outside the limits ("sample 12: joint 4 ...") or is empty.
+  std::string limit_violation;
+};
+
+/// Checks `trajectory` against `arm` (see `trajectory_check`). With `symmetric_yaw` a hand
+/// turned by π about its z axis counts as the commanded pose (the two grips of a rope,
+/// docs/manipulation.md). Cost: one forward kinematics per waypoint.
+/// @throws invalid_kinematics if sizes disagree, times decrease or a sample is malformed.
+template <ForwardKinematics K>
+[[nodiscard]] trajectory_check check_trajectory(const K& arm, const joint_trajectory& trajectory,
+                                                std::span<const Eigen::Isometry3d> poses = {},
+                                                bool symmetric_yaw = false) {
+  const auto& q = trajectory.q;
+  const auto& t = trajectory.time;
+  if (t.size() != q.size())
+    detail::raise<invalid_kinematics>("trajectory has " + std::to_string(q.size()) +
+                                      " samples but " + std::to_string(t.size()) + " times");
+  if (!poses.empty() && poses.size() != trajectory.waypoints.size())
+    detail::raise<invalid_kinematics>("expected " + std::to_string(trajectory.waypoints.size()) +
+                                      " poses, got " + std::to_string(poses.size()));
+  const auto n = static_cast<Eigen::Index>(arm.dof());
+  const Eigen::VectorXd lo = arm.lower_limits(), hi = arm.upper_limits(), vmax = arm.max_speeds();
+  trajectory_check c;
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    if (q[k].size() != n || !q[k].allFinite())
+      detail::raise<invalid_kinematics>("trajectory sample " + std::to_string(k) + " has " +
+                                        std::to_string(q[k].size()) +
+                                        " joint values or a non-finite one (expected " +
+                                        std::to_string(n) + ")");
+    for (Eigen::Index j = 0; j < n; ++j)
+      if (q[k](j) < lo(j) - 1e-9 || q[k](j) > hi(j) + 1e-9) {
+        if (c.within_limits)
+          c.limit_violation = "sample " + std::to_string(k) + ": joint " + std::to_string(j + 1) +
+                              " = " + std::to_string(q[k](j)) + " rad outside [" +
+                              std::to_string(lo(j)) + ", " + std::to_string(hi(j)) + "]";
+        c.within_limits = false;
+      }
+    if (k == 0) continue;
+    const double dt = t[k] - t[k - 1];
+    if (!(dt >= 0))
+      detail::raise<invalid_kinematics>("trajectory time decreases at sample " + std::to_string(k));
+    const Eigen::VectorXd dq = (q[k] - q[k - 1]).cwiseAbs();
+    c.max_joint_step = std::max(c.max_joint_step, dq.maxCoeff());
+    const double r = dq.cwiseQuotient(vmax).maxCoeff();
+    c.max_speed_ratio =
+        std::max(c.max_speed_ratio, dt > 0 ? r / dt : (r > 0 ? std::numeric_limits<double>::infinity() : 0.0));
+  }
+  c.within_speeds = c.max_speed_ratio <= 1.0 + 1e-9;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const std::size_t w = trajectory.waypoints[i];
+    if (w >= q.size()) detail::raise<invalid_kinematics>("waypoint index beyond the trajectory");
+    const Eigen::Isometry3d f = arm.forward(typename K::joint_vector(q[w]));
+    const double e = (f.translation() - poses[i].translation()).norm();
+    double a = Eigen::AngleAxisd(f.linear().transpose() * poses[i].linear()).angle();
+    if (symmetric_yaw) {
+      const Eigen::Matrix3d flipped =
+          poses[i].linear() * Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ());
+      a = std::min(a, Eigen::AngleAxisd(f.linear().transpose() * flipped).angle());
+    }
+    if (e > c.max_position_error) {
+      c.max_position_error = e;
+      c.worst_waypoint = i;
+    }
+    c.max_rotation_error = std::max(c.max_rotation_error, a);
+  }
+  return c;
 }
 
 }  // namespace kpo
