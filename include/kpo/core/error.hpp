@@ -44,6 +44,14 @@ class invalid_kinematics : public invalid_input {
   using invalid_input::invalid_input;
 };
 
+/// A plan step, robot-level parameter, robot command or workcell that cannot be turned into a
+/// motion as given (step out of range, a step that is not a Cross move, a degenerate path, a
+/// malformed command); names the step, command or point.
+class invalid_command : public invalid_input {
+ public:
+  using invalid_input::invalid_input;
+};
+
 namespace detail {
 /// Throws `E(msg)`. Kept out of line and cold so that validation fast paths stay small.
 template <class E>
