@@ -7,4 +7,5 @@
 #include "kpo/geometry.hpp"
 #include "kpo/vision.hpp"
 #include "kpo/robot.hpp"
+#include "kpo/manipulation.hpp"
 #include "kpo/sim.hpp"

@@ -1,0 +1,396 @@
+/// @file
+/// Robot commands → hand poses → joint trajectories of both arms, the two arms' clearance, and
+/// the execution of the result on two `RobotBackend`s (docs/manipulation.md).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "kpo/core/error.hpp"
+#include "kpo/manipulation/commands.hpp"
+#include "kpo/manipulation/workcell.hpp"
+#include "kpo/robot/backend.hpp"
+#include "kpo/robot/joint_path.hpp"
+
+namespace kpo {
+
+/// Options of `plan_motion`.
+struct motion_options {
+  double approach = 0.05;  ///< the hand comes down onto a grasp from this high above it [m]
+  double retreat = 0.05;   ///< and leaves a release upwards by this much [m]
+  /// After its last command an arm returns to its home joints (a joint-space move), out of the
+  /// other arm's way and out of the camera's view.
+  bool return_home = true;
+  joint_path_options path;  ///< sampling, continuity and speeds of the joint paths
+};
+
+/// One arm's hand poses for a command list: pose k was made by command `command[k]`;
+/// `yaw[k]` is the hand's yaw about the table normal, unwrapped along the poses.
+struct hand_path {
+  std::vector<Eigen::Isometry3d> poses;
+  std::vector<std::size_t> command;
+  std::vector<double> yaw;
+};
+
+/// The hand poses of arm `a` for `commands` (docs/manipulation.md): hand down (tool z towards
+/// the table), tool x along the hand yaw, which is the command's θ modulo π, unwrapped so that
+/// consecutive poses differ by at most π/2; grasp_rope gives an approach pose `approach` above
+/// the point and the point; lift_rope the pose `dz` higher; move_rope its target; release_rope
+/// a retreat pose `retreat` above the hand.
+/// @throws invalid_command naming the command if the arm's first command is not grasp_rope, or
+///   a command is malformed (`validate_command`).
+[[nodiscard]] inline hand_path hand_poses(const std::vector<robot_command>& commands, arm_id a,
+                                          const motion_options& opt = {}) {
+  hand_path out;
+  std::optional<double> yaw;
+  Eigen::Vector3d cur = Eigen::Vector3d::Zero();
+  const auto unwrap = [&](double theta) {
+    yaw = yaw ? *yaw + std::remainder(theta - *yaw, std::numbers::pi)
+              : std::remainder(theta, std::numbers::pi);
+    return *yaw;
+  };
+  const auto add = [&](const Eigen::Vector3d& p, std::size_t i) {
+    out.poses.push_back(hand_down_pose(p, *yaw));
+    out.command.push_back(i);
+    out.yaw.push_back(*yaw);
+  };
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    const robot_command& c = commands[i];
+    if (arm_of(c) != a) continue;
+    validate_command(c, i);
+    if (!yaw && !std::holds_alternative<grasp_rope>(c))
+      detail::raise<invalid_command>("command " + std::to_string(i + 1) + " (" + to_string(c) +
+                                     "): the " + to_string(a) +
+                                     " arm's first command must be grasp_rope");
+    if (const auto* g = std::get_if<grasp_rope>(&c)) {
+      unwrap(g->at.theta);
+      cur = g->at.position;
+      add(cur + Eigen::Vector3d(0, 0, opt.approach), i);
+      add(cur, i);
+    } else if (const auto* l = std::get_if<lift_rope>(&c)) {
+      cur.z() += l->dz;
+      add(cur, i);
+    } else if (const auto* m = std::get_if<move_rope>(&c)) {
+      unwrap(m->to.theta);
+      cur = m->to.position;
+      add(cur, i);
+    } else {
+      cur.z() += opt.retreat;
+      add(cur, i);
+    }
+  }
+  return out;
+}
+
+/// One action of a motion: a joint trajectory or a gripper command of one arm, made for
+/// command `command` (an index into the command list).
+struct motion_action {
+  arm_id arm = arm_id::main;
+  std::size_t command = 0;
+  std::variant<joint_trajectory, gripper_action> what;
+};
+
+/// The two arms' capsule clearance along a motion (see `check_clearance`).
+struct clearance_report {
+  double min_link = std::numeric_limits<double>::infinity();  ///< smallest link–link gap [m]
+  double min_hand = std::numeric_limits<double>::infinity();  ///< smallest hand–hand gap [m]
+  std::size_t action = 0;  ///< where the smallest gap (of either kind) occurs
+  std::size_t sample = 0;
+  std::string where;       ///< e.g. "main link 6 – helper hand"
+  [[nodiscard]] bool ok(double min_gap = 0.0) const noexcept {
+    return min_link > min_gap && min_hand > min_gap;
+  }
+};
+
+/// The planned motion of one plan step.
+struct step_motion {
+  std::vector<robot_command> commands;
+  std::array<hand_path, 2> hands;             ///< [main, helper]
+  std::array<joint_path_result, 2> paths;     ///< the whole hand path of each arm
+  std::vector<motion_action> actions;         ///< in execution order
+  clearance_report clearance;
+  ik_status status = ik_status::success;
+  std::string failure;  ///< names the arm, the command and the pose when status ≠ success
+  [[nodiscard]] bool ok() const noexcept { return status == ik_status::success; }
+};
+
+// ---------------------------------------------------------------------------------------------
+// Capsules and clearance
+
+/// A capsule: the points within `radius` of the segment a–b.
+struct capsule {
+  Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();
+  double radius = 0;
+};
+
+/// The smallest distance between the segments p0–p1 and q0–q1 (closest points of two segments,
+/// clamped; exact, degenerate segments included).
+[[nodiscard]] inline double segment_distance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+                                             const Eigen::Vector3d& q0, const Eigen::Vector3d& q1) {
+  const Eigen::Vector3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s = 0, t = 0;
+  constexpr double eps = 1e-18;
+  if (a <= eps && e <= eps) return r.norm();
+  if (a <= eps) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= eps) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), den = a * e - b * b;
+      s = den > eps ? std::clamp((b * f - c * e) / den, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0) {
+        t = 0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1) {
+        t = 1;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return ((p0 + s * d1) - (q0 + t * d2)).norm();
+}
+
+/// Radii of the capsule model of a PA10-7C (docs/manipulation.md): one capsule per link between
+/// consecutive joint frame origins (7 links; coincident origins make a ball), and the hand from
+/// the flange to the tool centre point.
+struct capsule_model {
+  std::array<double, 7> link_radius = {0.08, 0.07, 0.065, 0.06, 0.055, 0.05, 0.045};
+  double hand_radius = 0.035;
+};
+
+/// The capsules of a PA10 at joints q: links 1..7, then the hand (index 7).
+[[nodiscard]] inline std::array<capsule, 8> arm_capsules(const pa10& arm, const Eigen::VectorXd& q,
+                                                         const capsule_model& m = {}) {
+  const std::vector<Eigen::Isometry3d> f = arm.chain().frames(q);
+  std::array<capsule, 8> out;
+  for (std::size_t i = 0; i < 7; ++i)
+    out[i] = {f[i].translation(), f[i + 1].translation(), m.link_radius[i]};
+  out[7] = {f[7].translation(), (f[7] * arm.chain().tool()).translation(), m.hand_radius};
+  return out;
+}
+
+/// The clearance of the two arms of `cell` along `actions`, executed in order from the joints
+/// `main_q`, `helper_q` (one arm moves at a time; the other stands where it is): at every sample
+/// of every trajectory, the gap between every link capsule of one arm and every capsule of the
+/// other, and between the hands. Cost: 64 segment distances per sample.
+[[nodiscard]] inline clearance_report check_clearance(const workcell& cell,
+                                                      const std::vector<motion_action>& actions,
+                                                      Eigen::VectorXd main_q, Eigen::VectorXd helper_q,
+                                                      const capsule_model& m = {}) {
+  clearance_report rep;
+  std::array<capsule, 8> cm = arm_capsules(cell.main.model, main_q, m);
+  std::array<capsule, 8> ch = arm_capsules(cell.helper.model, helper_q, m);
+  const auto measure = [&](std::size_t ai, std::size_t k) {
+    for (std::size_t i = 0; i < 8; ++i)
+      for (std::size_t j = 0; j < 8; ++j) {
+        const double g =
+            segment_distance(cm[i].a, cm[i].b, ch[j].a, ch[j].b) - cm[i].radius - ch[j].radius;
+        const bool hand = i == 7 && j == 7;
+        double& slot = hand ? rep.min_hand : rep.min_link;
+        if (g < slot) {
+          slot = g;
+          if (g <= std::min(rep.min_hand, rep.min_link)) {
+            rep.action = ai;
+            rep.sample = k;
+            const auto name = [](std::size_t x) {
+              return x == 7 ? std::string("hand") : "link " + std::to_string(x + 1);
+            };
+            rep.where = "main " + name(i) + " - helper " + name(j);
+          }
+        }
+      }
+  };
+  measure(0, 0);
+  for (std::size_t ai = 0; ai < actions.size(); ++ai) {
+    const auto* t = std::get_if<joint_trajectory>(&actions[ai].what);
+    if (!t) continue;
+    const bool main = actions[ai].arm == arm_id::main;
+    for (std::size_t k = 0; k < t->q.size(); ++k) {
+      if (main)
+        cm = arm_capsules(cell.main.model, t->q[k], m);
+      else
+        ch = arm_capsules(cell.helper.model, t->q[k], m);
+      measure(ai, k);
+    }
+    if (!t->q.empty()) (main ? main_q : helper_q) = t->q.back();
+  }
+  return rep;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Planning
+
+namespace detail {
+// A joint-space straight line from a to b, sampled so that no joint moves more than `step`.
+inline joint_trajectory joint_line(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double step) {
+  joint_trajectory t;
+  const double span = (b - a).cwiseAbs().maxCoeff();
+  const int m = std::max(1, static_cast<int>(std::ceil(span / step)));
+  for (int j = 0; j <= m; ++j) t.q.push_back(a + (b - a) * (static_cast<double>(j) / m));
+  return t;
+}
+// Samples [from, to] of `t`, re-timed from zero, waypoints dropped.
+inline joint_trajectory slice(const joint_trajectory& t, std::size_t from, std::size_t to) {
+  joint_trajectory s;
+  s.q.assign(t.q.begin() + static_cast<std::ptrdiff_t>(from),
+             t.q.begin() + static_cast<std::ptrdiff_t>(to) + 1);
+  return s;
+}
+}  // namespace detail
+
+/// Plans both arms' motions for `commands` in `cell`, each arm starting from its present joints
+/// (`main_q`, `helper_q`):
+/// - each arm's hand poses (`hand_poses`) become one joint path (`plan_joint_path`: the branch,
+///   arm angle and hand-yaw branch chosen once for the arm's whole path, the start nearest the
+///   present joints), preceded by a joint-space move from the present joints to its first
+///   sample (so every arm's motion is continuous from where it is) and, with `return_home`,
+///   followed by a joint-space move back to the arm's home joints;
+/// - the path is cut into actions in command order: one trajectory for each run of an arm's
+///   commands between gripper actions (the arm does not stop at via points), the gripper
+///   closing after grasp_rope's descent and opening before release_rope's retreat;
+/// - trajectories are timed within the joint speeds (`opt.path.speed_scale`);
+/// - the two arms' clearance is measured (`check_clearance`).
+/// An arm without commands stays where it is. When an arm's path cannot be planned, `status`
+/// says why and `failure` names the arm, the command and the pose.
+/// @throws invalid_command for malformed commands (`hand_poses`); invalid_kinematics for
+///   malformed joints.
+[[nodiscard]] inline step_motion plan_motion(const workcell& cell, std::vector<robot_command> commands,
+                                             const Eigen::VectorXd& main_q,
+                                             const Eigen::VectorXd& helper_q,
+                                             const motion_options& opt = {},
+                                             const capsule_model& capsules = {}) {
+  step_motion out;
+  out.commands = std::move(commands);
+  const std::array<arm_id, 2> arms{arm_id::main, arm_id::helper};
+  const std::array<const Eigen::VectorXd*, 2> present{&main_q, &helper_q};
+  std::array<joint_trajectory, 2> full;  // transit + path, waypoints shifted
+  for (std::size_t a = 0; a < 2; ++a) {
+    cell.arm(arms[a]).model.chain().check_joints(*present[a]);
+    out.hands[a] = hand_poses(out.commands, arms[a], opt);
+    if (out.hands[a].poses.empty()) continue;
+    joint_path_options po = opt.path;
+    po.start = *present[a];
+    out.paths[a] = plan_joint_path(cell.arm(arms[a]).model, out.hands[a].poses, po);
+    if (!out.paths[a].ok()) {
+      const std::size_t w = out.paths[a].failed_waypoint;
+      const Eigen::Vector3d p = out.hands[a].poses[w].translation();
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "hand pose %zu at (%.3f, %.3f, %.3f) m, yaw %.1f deg", w + 1,
+                    p.x(), p.y(), p.z(), out.hands[a].yaw[w] * 180 / std::numbers::pi);
+      const std::size_t ci = out.hands[a].command[w];
+      out.status = out.paths[a].status;
+      out.failure = to_string(arms[a]) + " arm: command " + std::to_string(ci + 1) + " (" +
+                    to_string(out.commands[ci]) + "), " + buf + ": " +
+                    std::string(to_string(out.paths[a].status));
+      return out;
+    }
+    const joint_trajectory& path = out.paths[a].trajectory;
+    joint_trajectory t = detail::joint_line(*present[a], path.q.front(), po.max_joint_step);
+    const std::size_t shift = t.q.size() - 1;
+    t.q.insert(t.q.end(), path.q.begin() + 1, path.q.end());
+    for (const std::size_t w : path.waypoints) t.waypoints.push_back(w + shift);
+    if (opt.return_home) {
+      const joint_trajectory home =
+          detail::joint_line(path.q.back(), cell.arm(arms[a]).home, po.max_joint_step);
+      t.q.insert(t.q.end(), home.q.begin() + 1, home.q.end());
+    }
+    full[a] = std::move(t);
+  }
+  // Cut into actions in command order: one trajectory per run of an arm's commands between
+  // gripper actions (and between the other arm's moves), so the arm never stops at a via point.
+  std::array<std::size_t, 2> at{0, 0};      // first sample of each arm's pending trajectory
+  std::array<std::size_t, 2> upto{0, 0};    // last sample it reaches so far
+  std::array<std::size_t, 2> pose{0, 0};    // next pose of each arm
+  std::array<std::size_t, 2> first_cmd{0, 0};
+  std::array<std::size_t, 2> last_cmd{0, 0};
+  for (std::size_t ci = 0; ci < out.commands.size(); ++ci)
+    last_cmd[arm_of(out.commands[ci]) == arm_id::main ? 0 : 1] = ci;
+  const auto flush = [&](std::size_t a) {
+    if (upto[a] <= at[a]) return;
+    joint_trajectory s = detail::slice(full[a], at[a], upto[a]);
+    detail::time_from_speeds(s, cell.arm(arms[a]).model.max_speeds(), opt.path);
+    out.actions.push_back({arms[a], first_cmd[a], std::move(s)});
+    at[a] = upto[a];
+  };
+  const auto piece = [&](std::size_t a, std::size_t last_pose, std::size_t ci) {
+    flush(1 - a);
+    if (upto[a] == at[a]) first_cmd[a] = ci;
+    upto[a] = std::max(upto[a], full[a].waypoints[last_pose]);
+    pose[a] = last_pose + 1;
+  };
+  for (std::size_t ci = 0; ci < out.commands.size(); ++ci) {
+    const robot_command& c = out.commands[ci];
+    const std::size_t a = arm_of(c) == arm_id::main ? 0 : 1;
+    const hand_path& h = out.hands[a];
+    const std::size_t first = pose[a];
+    std::size_t last = first;
+    while (last < h.command.size() && h.command[last] == ci) ++last;  // poses [first, last)
+    if (std::holds_alternative<release_rope>(c)) {
+      flush(0);
+      flush(1);
+      out.actions.push_back({arms[a], ci, gripper_action::open});
+      if (last > first) piece(a, last - 1, ci);
+    } else {
+      if (last > first) piece(a, last - 1, ci);
+      if (std::holds_alternative<grasp_rope>(c)) {
+        flush(0);
+        flush(1);
+        out.actions.push_back({arms[a], ci, gripper_action::close});
+      }
+    }
+    if (opt.return_home && ci == last_cmd[a]) {  // the way home joins the arm's last piece
+      flush(1 - a);
+      if (upto[a] == at[a]) first_cmd[a] = ci;
+      upto[a] = full[a].q.size() - 1;
+    }
+  }
+  flush(0);
+  flush(1);
+  out.clearance = check_clearance(cell, out.actions, main_q, helper_q, capsules);
+  return out;
+}
+
+/// The outcome of `execute_motion`.
+struct execution_result {
+  bool ok = true;
+  std::size_t action = 0;  ///< the action that failed
+  std::string message;     ///< names the arm, the command and what the backend said
+};
+
+/// Executes a planned motion on the two arms' backends, action by action, stopping at the first
+/// trajectory that does not complete or grasp that holds nothing.
+template <RobotBackend MainB, RobotBackend HelperB>
+execution_result execute_motion(const step_motion& m, MainB& main, HelperB& helper) {
+  execution_result r;
+  for (std::size_t i = 0; i < m.actions.size(); ++i) {
+    const motion_action& a = m.actions[i];
+    const std::string who = to_string(a.arm) + " arm, command " + std::to_string(a.command + 1) +
+                            " (" + to_string(m.commands[a.command]) + "): ";
+    if (const auto* t = std::get_if<joint_trajectory>(&a.what)) {
+      const motion_result mr = a.arm == arm_id::main ? main.execute(*t) : helper.execute(*t);
+      if (!mr.ok()) return {false, i, who + (mr.message.empty() ? "motion failed" : mr.message)};
+    } else {
+      const gripper_action g = std::get<gripper_action>(a.what);
+      const gripper_result gr = a.arm == arm_id::main ? main.gripper(g) : helper.gripper(g);
+      if (g == gripper_action::close && !gr.holding)
+        return {false, i, who + "nothing grasped" + (gr.message.empty() ? "" : ": " + gr.message)};
+    }
+  }
+  return r;
+}
+
+}  // namespace kpo

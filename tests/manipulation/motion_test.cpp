@@ -1,0 +1,244 @@
+// Commands → hand poses → both arms' joint trajectories (docs/manipulation.md), on random
+// rendered ropes and random Cross parameters: consecutive yaws differ by less than π/2, every
+// trajectory sample within limits and speeds, continuous from the present joints, forward
+// kinematics through every commanded pose within 1 mm; the command sequences over and under;
+// clearance of the two arms; execution on backends; named errors.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+#include "manipulation_fixtures.hpp"
+
+namespace {
+constexpr double pi = std::numbers::pi;
+
+// Every property of one planned step.
+void check_motion(const kpo::workcell& cell, const kpo::step_motion& m,
+                  const Eigen::VectorXd& main_q, const Eigen::VectorXd& helper_q) {
+  REQUIRE(m.ok());
+  for (std::size_t a = 0; a < 2; ++a) {
+    const kpo::arm_id arm = a == 0 ? kpo::arm_id::main : kpo::arm_id::helper;
+    const kpo::hand_path& h = m.hands[a];
+    for (std::size_t k = 1; k < h.yaw.size(); ++k) CHECK(std::abs(h.yaw[k] - h.yaw[k - 1]) < pi / 2);
+    for (std::size_t k = 0; k < h.poses.size(); ++k) {
+      // hand down, tool x along the yaw
+      CHECK(h.poses[k].linear().col(2).z() < -1 + 1e-12);
+      CHECK(std::abs(std::remainder(std::atan2(h.poses[k].linear()(1, 0), h.poses[k].linear()(0, 0)) -
+                                        h.yaw[k], 2 * pi)) < 1e-12);
+    }
+    if (h.poses.empty()) continue;
+    const kpo::joint_trajectory& t = m.paths[a].trajectory;
+    const kpo::trajectory_check c = kpo::check_trajectory(cell.arm(arm).model, t, h.poses, true);
+    CHECK(c.within_limits);
+    CHECK(c.within_speeds);
+    CHECK(c.max_position_error < 1e-3);
+    CHECK(c.max_rotation_error < 1e-3);
+    const kpo::joint_path_report rep = kpo::check_joint_path(cell.arm(arm).model, t, h.poses);
+    CHECK(rep.branch_switches.empty());
+    CHECK(rep.max_rotation_error < 1e-6);
+  }
+  // The actions: each arm's trajectories chain from its present joints, within limits/speeds.
+  std::array<Eigen::VectorXd, 2> q{main_q, helper_q};
+  std::array<int, 2> closes{0, 0}, opens{0, 0};
+  for (const kpo::motion_action& a : m.actions) {
+    const std::size_t i = a.arm == kpo::arm_id::main ? 0 : 1;
+    if (const auto* t = std::get_if<kpo::joint_trajectory>(&a.what)) {
+      REQUIRE(t->q.size() >= 2);
+      CHECK((t->q.front() - q[i]).norm() < 1e-12);
+      CHECK(t->time.front() == 0.0);
+      const kpo::trajectory_check c = kpo::check_trajectory(cell.arm(a.arm).model, *t);
+      CHECK(c.within_limits);
+      CHECK(c.within_speeds);
+      CHECK(c.max_joint_step <= 5 * pi / 180 + 1e-12);
+      q[i] = t->q.back();
+    } else {
+      (std::get<kpo::gripper_action>(a.what) == kpo::gripper_action::close ? closes : opens)[i]++;
+    }
+  }
+  CHECK(closes == opens);
+  CHECK(m.clearance.ok());
+}
+}  // namespace
+
+TEST_CASE("plan_motion: properties on random rendered ropes and Cross parameters",
+          "[manipulation]") {
+  const kpo::workcell cell = kpo::default_workcell();
+  std::mt19937_64 rng(7);
+  int planned = 0, unreachable = 0, under = 0, too_close = 0;
+  for (std::uint64_t seed = 21; seed <= 25; ++seed) {
+    const kpo::test::rendered_state st = kpo::test::random_state(seed, static_cast<int>(seed % 3));
+    const kpo::kdata& k = st.rope.truth_kdata;
+    const kpo::frame_heights fh{st.frame.image.view(), st.cam, 0.004, 0.004};
+    for (int trial = 0; trial < 6; ++trial) {
+      const kpo::cross_parameters c = kpo::test::random_cross(rng, kpo::passage_count(k));
+      kpo::plan pl;
+      pl.states.resize(2);
+      pl.steps.push_back({{}, c});
+      kpo::step_plan sp;
+      try {
+        sp = kpo::plan_step_motion(pl, 1, k, fh, cell, cell.main.home, cell.helper.home);
+      } catch (const kpo::invalid_command&) {
+        continue;  // a degenerate path: checked in parameters_test
+      }
+      if (!sp.reach.ok()) {
+        ++unreachable;
+        continue;
+      }
+      CAPTURE(seed, trial, kpo::to_string(c));
+      INFO(sp.failure());
+      if (sp.motion.ok() && !sp.motion.clearance.ok()) {
+        ++too_close;
+        INFO(sp.motion.clearance.where);
+        CHECK(c.direction == kpo::level::lower);  // only two arms can touch
+        continue;
+      }
+      check_motion(cell, sp.motion, cell.main.home, cell.helper.home);
+      ++planned;
+      under += c.direction == kpo::level::lower;
+    }
+  }
+  INFO("planned " << planned << ", unreachable " << unreachable << ", arms too close " << too_close);
+  // Over-crossings always plan clear of the helper; under-crossings often bring the forearms
+  // within the capsules' reach (docs/manipulation.md: an open problem), and that is reported.
+  CHECK(planned >= 15);
+  CHECK(planned + too_close >= 25);
+}
+
+TEST_CASE("cross_commands: the sequences over and under", "[manipulation]") {
+  const kpo::test::rendered_state st = kpo::test::random_state(8, 1);
+  const kpo::kdata& k = st.rope.truth_kdata;
+  const kpo::centreline_heights ch{st.rope.centreline.points};
+  kpo::cross_parameters c;
+  c.terminal = kpo::rope_terminal::end;
+  c.segment = 1;
+  c.position = 0.5;
+  c.length = 0.2;
+  c.argument = 90;
+  const kpo::robot_parameters r = kpo::robot_parameters_of(c, k, ch);
+  const auto over = kpo::cross_commands(r, k, ch);
+  // grasp, lift, via…, C, D, release — all main
+  REQUIRE(over.size() == r.via.size() + 5);
+  for (const auto& x : over) CHECK(kpo::arm_of(x) == kpo::arm_id::main);
+  CHECK(std::get<kpo::grasp_rope>(over[0]).at == r.grasp);
+  CHECK(std::get<kpo::lift_rope>(over[1]).dz == Approx(0.10));
+  const double lift_z = r.grasp.position.z() + 0.10;
+  for (std::size_t i = 0; i < r.via.size(); ++i) {
+    const auto& m = std::get<kpo::move_rope>(over[2 + i]);
+    CHECK(m.to.position.z() == Approx(lift_z));
+    CHECK(m.to.theta == r.via[i].theta);
+  }
+  CHECK(std::get<kpo::move_rope>(over[over.size() - 3]).to.position.head<2>() ==
+        r.cross.position.head<2>());
+  CHECK(std::get<kpo::move_rope>(over[over.size() - 2]).to == r.destination);
+  CHECK(std::holds_alternative<kpo::release_rope>(over.back()));
+  std::ostringstream os;
+  os << over[0];
+  CHECK(os.str().rfind("main grasp_rope x=", 0) == 0);
+  CHECK(kpo::to_string(over[1]) == "main lift_rope dz=0.1000");
+
+  c.direction = kpo::level::lower;
+  const kpo::robot_parameters ru = kpo::robot_parameters_of(c, k, ch);
+  const auto u = kpo::cross_commands(ru, k, ch);
+  REQUIRE(u.size() == ru.via.size() + 9);
+  const auto& hg = std::get<kpo::grasp_rope>(u[0]);
+  CHECK(hg.arm == kpo::arm_id::helper);
+  // the helper grasps the crossed segment 10 cm (arc) from C
+  const kpo::ksegment& s1 = kpo::segment(k, 1);
+  const auto proj = kpo::project_onto_segment(s1, hg.at.position.head<2>());
+  CHECK(proj.distance < 1e-9);
+  // (or as far as the segment allows, 5 % of it kept free at each end)
+  const double len1 = kpo::segment_length(s1);
+  CHECK(std::abs(std::abs(proj.arc_length - 0.5 * len1) - std::min(0.10, 0.45 * len1)) < 1e-6);
+  CHECK(std::get<kpo::lift_rope>(u[1]).dz == Approx(0.06));
+  CHECK(std::get<kpo::grasp_rope>(u[2]).arm == kpo::arm_id::main);
+  const double low = std::max(ru.grasp.position.z(), ru.cross.position.z()) + 0.015;
+  CHECK(std::get<kpo::move_rope>(u[4]).to.position.z() == Approx(low));
+  CHECK(std::get<kpo::move_rope>(u[u.size() - 2]).arm == kpo::arm_id::helper);
+  CHECK(std::get<kpo::move_rope>(u[u.size() - 2]).to == hg.at);
+  CHECK(kpo::to_string(u.back()) == "helper release_rope");
+}
+
+TEST_CASE("hand poses: yaw is θ mod π, unwrapped", "[manipulation]") {
+  using kpo::arm_id;
+  // θ turning through a full circle in 40° steps: the yaw keeps turning (no jump back by π).
+  std::vector<kpo::robot_command> cmds{kpo::grasp_rope{arm_id::main, {{0.6, 0, 0.004}, 3.0}}};
+  for (int i = 1; i <= 9; ++i)
+    cmds.push_back(kpo::move_rope{arm_id::main, {{0.6, 0, 0.1}, std::remainder(3.0 + 0.7 * i, 2 * pi)}});
+  const kpo::hand_path h = kpo::hand_poses(cmds, arm_id::main);
+  REQUIRE(h.yaw.size() == 11);
+  CHECK(std::abs(h.yaw[0] - std::remainder(3.0, pi)) < 1e-12);
+  for (std::size_t k = 2; k < h.yaw.size(); ++k) CHECK(h.yaw[k] - h.yaw[k - 1] == Approx(0.7));
+  // a command list whose arm starts without grasping is a named error
+  CHECK_THROWS_WITH(kpo::hand_poses({kpo::lift_rope{arm_id::helper, 0.1}}, arm_id::helper),
+                    Catch::Contains("command 1 (helper lift_rope dz=0.1000)") &&
+                        Catch::Contains("first command must be grasp_rope"));
+  CHECK_THROWS_WITH(
+      kpo::hand_poses({kpo::grasp_rope{arm_id::main, {{0.6, NAN, 0}, 0}}}, arm_id::main),
+      Catch::Contains("command 1 (grasp_rope): a coordinate is not finite"));
+  CHECK_THROWS_WITH(kpo::hand_poses({kpo::grasp_rope{arm_id::main, {{0.6, 0, 0}, 0}},
+                                     kpo::lift_rope{arm_id::main, -0.1}},
+                                    arm_id::main),
+                    Catch::Contains("command 2 (lift_rope): dz = -0.1"));
+}
+
+TEST_CASE("unreachable points are named, by the reach check and by the planner",
+          "[manipulation]") {
+  const kpo::workcell cell = kpo::default_workcell();
+  using kpo::arm_id;
+  std::vector<kpo::robot_command> cmds{kpo::grasp_rope{arm_id::main, {{0.6, 0.0, 0.004}, 0}},
+                                       kpo::lift_rope{arm_id::main, 0.1},
+                                       kpo::move_rope{arm_id::main, {{1.5, 0.2, 0.104}, 0}},
+                                       kpo::release_rope{arm_id::main}};
+  const kpo::reach_report rr = kpo::check_reach(cell, arm_id::main, kpo::command_points(cmds, arm_id::main));
+  REQUIRE(!rr.ok());
+  CHECK(*rr.failed == 3);
+  CHECK(rr.message == "main arm cannot reach command 3 (move_rope) at (1.500, 0.200, 0.104) m: unreachable");
+  const kpo::step_motion m = kpo::plan_motion(cell, cmds, cell.main.home, cell.helper.home);
+  CHECK(!m.ok());
+  // regression: the planner named the pose after the one it could not reach
+  CHECK_THAT(m.failure, Catch::Contains("main arm: command 3 (main move_rope x=1.5000") &&
+                            Catch::Contains("at (1.500, 0.200, 0.104) m"));
+}
+
+TEST_CASE("clearance: the capsule distance and a collision of the two hands", "[manipulation]") {
+  CHECK(kpo::segment_distance({0, 0, 0}, {1, 0, 0}, {0.5, 1, 0}, {0.5, 2, 0}) == Approx(1.0));
+  CHECK(kpo::segment_distance({0, 0, 0}, {1, 0, 0}, {0.5, -1, 1}, {0.5, 1, 1}) == Approx(1.0));
+  CHECK(kpo::segment_distance({0, 0, 0}, {0, 0, 0}, {2, 0, 0}, {3, 0, 0}) == Approx(2.0));
+  CHECK(kpo::segment_distance({0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}) == Approx(1.0));
+  CHECK(kpo::segment_distance({0, 0, 0}, {1, 0, 0}, {0, 0.5, 0}, {1, 0.5, 0}) == Approx(0.5));
+  // Both hands sent to the same point: the planner reports the hands touching.
+  const kpo::workcell cell = kpo::default_workcell();
+  using kpo::arm_id;
+  std::vector<kpo::robot_command> cmds{kpo::grasp_rope{arm_id::helper, {{0.6, 0.0, 0.004}, 0}},
+                                       kpo::grasp_rope{arm_id::main, {{0.6, 0.01, 0.004}, 0}},
+                                       kpo::release_rope{arm_id::helper}};
+  const kpo::step_motion m = kpo::plan_motion(cell, cmds, cell.main.home, cell.helper.home);
+  REQUIRE(m.ok());
+  CHECK(!m.clearance.ok());
+  CHECK(m.clearance.min_hand < 0);
+}
+
+TEST_CASE("execute_motion on two archetype backends", "[manipulation]") {
+  const kpo::workcell cell = kpo::default_workcell();
+  const kpo::test::rendered_state st = kpo::test::random_state(8, 1);
+  const kpo::centreline_heights ch{st.rope.centreline.points};
+  kpo::cross_parameters c;
+  c.terminal = kpo::rope_terminal::end;
+  c.segment = 1;
+  c.position = 0.5;
+  c.length = 0.2;
+  c.argument = 90;
+  c.direction = kpo::level::lower;
+  const auto r = kpo::robot_parameters_of(c, st.rope.truth_kdata, ch);
+  const kpo::step_motion m = kpo::plan_motion(
+      cell, kpo::cross_commands(r, st.rope.truth_kdata, ch), cell.main.home, cell.helper.home);
+  REQUIRE(m.ok());
+  // The archetype grips nothing: execution stops at the first grasp and names it.
+  kpo::robot_backend_archetype a{cell.main.home}, b{cell.helper.home};
+  const kpo::execution_result e = kpo::execute_motion(m, a, b);
+  CHECK(!e.ok);
+  CHECK_THAT(e.message, Catch::StartsWith("helper arm, command 1 (helper grasp_rope") &&
+                            Catch::Contains("nothing grasped"));
+}
