@@ -7,6 +7,8 @@
 //                 chosen once for the whole path.
 // It prints what kpo::check_joint_path reports and writes hand_rotation.svg: the hand's
 // rotation about the table normal and joint 7 along the path (docs/img/hand_rotation.svg).
+// It also writes workcell.svg, the default workcell from above with the work area's reach
+// measured on a 1 cm grid (docs/img/workcell.svg, docs/manipulation.md).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "kpo/manipulation.hpp"
 #include "kpo/robot.hpp"
 
 namespace {
@@ -24,30 +27,30 @@ using vec7 = Eigen::Matrix<double, 7, 1>;
 constexpr double pi = std::numbers::pi;
 constexpr double deg = pi / 180.0;
 
-// The robot commands of a Cross move (thesis §4.3–4.5): graspRope at G with the hand along the
-// rope, liftRope by 0.10 m, moveRope through Bézier via points (P1 = G + d/2·dir_G,
-// P2 = C − d/2·dir_C) with the hand along the tangent, the cross point, then a short move on
-// and releaseRope on the table.
+// The robot commands of a Cross move (thesis §4.3–4.5) with the library's path and commands:
+// graspRope at G with the hand along the rope, liftRope by 0.10 m, moveRope through the thesis'
+// Bézier (P1 = G + dis/2·dir_G, P2 = C − dis/2·dir_C, kpo::thesis_bezier) at t = 0.1 … 0.9 with
+// the hand along the tangent, the cross point, 6 cm on along θ_C, down, releaseRope. The hand
+// poses are kpo::hand_poses: hand down, yaw θ mod π unwrapped, approach and retreat 5 cm.
 std::vector<Eigen::Isometry3d> cross_move(const Eigen::Vector2d& g, double ang_g,
                                           const Eigen::Vector2d& c, double ang_c, double z) {
-  const double d = (c - g).norm();
-  const Eigen::Vector2d p1 = g + 0.5 * d * Eigen::Vector2d(std::cos(ang_g), std::sin(ang_g));
-  const Eigen::Vector2d p2 = c - 0.5 * d * Eigen::Vector2d(std::cos(ang_c), std::sin(ang_c));
-  std::vector<Eigen::Isometry3d> out{kpo::hand_down_pose({g.x(), g.y(), z}, ang_g)};
-  double yaw = ang_g;
-  for (int i = 0; i <= 10; ++i) {
-    const double t = i / 10.0;
-    const Eigen::Vector2d p = std::pow(1 - t, 3) * g + 3 * t * std::pow(1 - t, 2) * p1 +
-                              3 * t * t * (1 - t) * p2 + std::pow(t, 3) * c;
-    const Eigen::Vector2d dp =
-        3 * std::pow(1 - t, 2) * (p1 - g) + 6 * t * (1 - t) * (p2 - p1) + 3 * t * t * (c - p2);
-    yaw += std::remainder(std::atan2(dp.y(), dp.x()) - yaw, 2 * pi);
-    out.push_back(kpo::hand_down_pose({p.x(), p.y(), z + 0.10}, yaw));
-  }
-  const Eigen::Vector2d dest = c + 0.06 * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
-  out.push_back(kpo::hand_down_pose({dest.x(), dest.y(), z + 0.10}, yaw));
-  out.push_back(kpo::hand_down_pose({dest.x(), dest.y(), z}, yaw));
-  return out;
+  using kpo::arm_id;
+  const kpo::cubic_bezier path = kpo::thesis_bezier(g, ang_g, c, ang_c);
+  kpo::via_point_options vo;
+  vo.fixed = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};
+  vo.turn_threshold = pi;  // the fixed parameters only
+  const double lift = z + 0.10;
+  std::vector<kpo::robot_command> cmds{kpo::grasp_rope{arm_id::main, {{g.x(), g.y(), z}, ang_g}},
+                                       kpo::lift_rope{arm_id::main, 0.10}};
+  for (const kpo::via_point& v : kpo::via_points(path, vo))
+    cmds.push_back(kpo::move_rope{arm_id::main, {{v.position.x(), v.position.y(), lift}, v.theta}});
+  const Eigen::Vector2d dest = c + 0.06 * kpo::unit_at(ang_c);
+  cmds.push_back(kpo::move_rope{arm_id::main, {{c.x(), c.y(), lift}, ang_c}});
+  cmds.push_back(kpo::move_rope{arm_id::main, {{dest.x(), dest.y(), lift}, ang_c}});
+  cmds.push_back(kpo::move_rope{arm_id::main, {{dest.x(), dest.y(), z}, ang_c}});
+  cmds.push_back(kpo::release_rope{arm_id::main});
+  for (const kpo::robot_command& x : cmds) std::printf("  %s\n", kpo::to_string(x).c_str());
+  return kpo::hand_poses(cmds, arm_id::main).poses;
 }
 
 struct point {
@@ -144,7 +147,7 @@ int main() {
     if (r.tr == &plan.trajectory)
       deliberate_ok = rep.max_rotation_error < 1e-6 && rep.branch_switches.empty() &&
                       rep.within_limits && rep.within_speeds;
-    series.push_back(executed(arm, *r.tr, ang_g));
+    series.push_back(executed(arm, *r.tr, std::remainder(ang_g, pi)));
   }
   std::printf("deliberate: branch (%+d %+d %+d), hand %s, smallest margin %.2f, %.1f s\n",
               plan.branch.shoulder, plan.branch.elbow, plan.branch.wrist,
@@ -152,8 +155,8 @@ int main() {
               plan.min_margin, plan.trajectory.time.back());
 
   // commanded yaw at the waypoints (linear in between: the planner slerps)
-  std::vector<point> cmd{{0.0, ang_g / deg, 0.0}};
-  double yaw = ang_g;
+  std::vector<point> cmd{{0.0, std::remainder(ang_g, pi) / deg, 0.0}};
+  double yaw = std::remainder(ang_g, pi);
   for (std::size_t i = 1; i < n; ++i) {
     const Eigen::Quaterniond d(poses[i - 1].linear().transpose() * poses[i].linear());
     yaw -= 2 * std::atan2(d.z(), d.w());
@@ -206,8 +209,8 @@ int main() {
   for (std::size_t i = 0; i < series.size(); ++i)
     svg << polyline(series[i], true, x0, y2, pw, ph, -270, 270, runs[i].style);
   svg << "<text x=\"" << x0 + pw / 2 << "\" y=\"" << y2 + ph + 32
-      << "\" text-anchor=\"middle\">path progress (command poses: grasp, lift, 11 Bezier via "
-         "points, move on, put down)</text>\n";
+      << "\" text-anchor=\"middle\">path progress (hand poses: approach, grasp, lift, 9 Bezier "
+         "via points, C, move on, put down, retreat)</text>\n";
   const char* names[] = {"commanded", "pose by pose (max margin)", "greedy (nearest, no lookahead)",
                          "deliberate (plan_joint_path)"};
   const char* styles[] = {"stroke=\"#555\" stroke-width=\"5\" stroke-opacity=\"0.35\"",
@@ -222,5 +225,13 @@ int main() {
       << "\" text-anchor=\"end\">limits ±255°</text>\n</svg>\n";
   std::ofstream("hand_rotation.svg") << svg.str();
   std::printf("wrote hand_rotation.svg\n");
+
+  const kpo::workcell cell = kpo::default_workcell();
+  const kpo::work_area_reach reach = kpo::measure_work_area_reach(cell, 0.01);
+  std::ofstream("workcell.svg") << kpo::workcell_svg(cell, reach);
+  std::printf("work area reach hand-down (1 cm grid, table and lift height, 4 yaws): main %zu, "
+              "helper %zu, both %zu of %zu cells%s%s\nwrote workcell.svg\n",
+              reach.main_cells, reach.helper_cells, reach.both_cells, reach.cells(),
+              reach.first_failure.empty() ? "" : "; first miss: ", reach.first_failure.c_str());
   return deliberate_ok ? 0 : 1;
 }
