@@ -1,0 +1,112 @@
+// One plan step to both arms' full joint trajectories (docs/manipulation.md): robot-level
+// parameters on the present K-data (heights from the present frame), the Bézier path and via
+// points, the commands, the reach check of every commanded point, both arms' joint paths
+// (closed-form IK per sample, branch and yaw chosen once), the cut into actions and the
+// capsule clearance check. Inputs: random ropes generated in the default work area with 0–3
+// crossings and rendered, with random Cross parameters (over and under), set up outside the
+// timed region.
+//
+// Counters: median_us (median of one step over the inputs [µs]), p90_us, samples (mean joint
+// samples per step, both arms), under_pct (share of under-crossings, which plan both arms).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <variant>
+#include <random>
+#include <vector>
+
+#include "kpo/manipulation.hpp"
+#include "kpo/sim.hpp"
+
+namespace {
+
+struct input {
+  kpo::plan pl;
+  kpo::kdata present;
+  kpo::rendered_frame frame;
+};
+
+const kpo::camera& cam() {
+  static const kpo::camera c(0.001, Eigen::Vector2d(0.35, 0.35), 0.0001);
+  return c;
+}
+
+std::vector<input> make_inputs(bool under_only) {
+  const kpo::workcell cell = kpo::default_workcell();
+  std::vector<input> out;
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  kpo::render_config rc;
+  rc.width = 500;
+  rc.height = 700;
+  const kpo::rope_renderer ren(cam(), rc);
+  for (std::uint64_t seed = 1; out.size() < 40 && seed < 400; ++seed) {
+    kpo::rope_generator_config g;
+    g.crossings = static_cast<int>(seed % 4);
+    const auto rope = kpo::try_generate_rope(cam(), 500, 700, g, seed);
+    if (!rope) continue;
+    const int n = kpo::passage_count(rope->truth_kdata);
+    kpo::cross_parameters c;
+    c.terminal = u(rng) < 0.5 ? kpo::rope_terminal::start : kpo::rope_terminal::end;
+    c.segment = 1 + static_cast<int>(u(rng) * (n + 1)) % (n + 1);
+    c.position = 0.1 + 0.8 * u(rng);
+    c.direction = under_only || u(rng) < 0.5 ? kpo::level::lower : kpo::level::upper;
+    c.argument = -179 + 358 * u(rng);
+    c.length = 0.05 + 0.3 * u(rng);
+    input in;
+    in.present = rope->truth_kdata;
+    in.frame = ren.render(rope->centreline, seed);
+    in.pl.states.resize(2);
+    in.pl.steps.push_back({{}, c});
+    const kpo::frame_heights fh{in.frame.image.view(), cam(), 0.004, 0.004};
+    try {
+      if (!kpo::plan_step_motion(in.pl, 1, in.present, fh, cell, cell.main.home, cell.helper.home).ok())
+        continue;
+    } catch (const kpo::invalid_command&) {
+      continue;
+    }
+    out.push_back(std::move(in));
+  }
+  return out;
+}
+
+void step(benchmark::State& state, bool under_only) {
+  const kpo::workcell cell = kpo::default_workcell();
+  const std::vector<input> inputs = make_inputs(under_only);
+  if (inputs.empty()) {
+    state.SkipWithError("no plannable inputs");
+    return;
+  }
+  std::vector<double> us;
+  double samples = 0, under = 0;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const input& in = inputs[i++ % inputs.size()];
+    const kpo::frame_heights fh{in.frame.image.view(), cam(), 0.004, 0.004};
+    const auto t0 = std::chrono::steady_clock::now();
+    const kpo::step_plan sp =
+        kpo::plan_step_motion(in.pl, 1, in.present, fh, cell, cell.main.home, cell.helper.home);
+    benchmark::DoNotOptimize(sp);
+    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    for (const auto& a : sp.motion.actions)
+      if (const auto* t = std::get_if<kpo::joint_trajectory>(&a.what)) samples += static_cast<double>(t->q.size());
+    under += sp.parameters.cross_move.direction == kpo::level::lower;
+  }
+  std::sort(us.begin(), us.end());
+  state.counters["median_us"] = us[us.size() / 2];
+  state.counters["p90_us"] = us[us.size() * 9 / 10];
+  state.counters["samples"] = samples / static_cast<double>(us.size());
+  state.counters["under_pct"] = 100 * under / static_cast<double>(us.size());
+  state.counters["inputs"] = static_cast<double>(inputs.size());
+}
+
+void BM_step_to_trajectories(benchmark::State& s) { step(s, false); }
+void BM_under_crossing_step(benchmark::State& s) { step(s, true); }
+
+}  // namespace
+
+BENCHMARK(BM_step_to_trajectories)->Unit(benchmark::kMicrosecond)->Iterations(400);
+BENCHMARK(BM_under_crossing_step)->Unit(benchmark::kMicrosecond)->Iterations(400);
+BENCHMARK_MAIN();
