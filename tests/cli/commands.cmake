@@ -39,7 +39,10 @@ set(_cam ${_cf}/workcell_camera.json)
 set(_o ${_cf}/overhand)
 set(_e ${_cf}/figure-eight)
 set(_commands_tests)
-foreach(i 1 2 3)
+# Under-crossings (overhand step 2, figure-eight steps 2 and 4) plan, but the capsule check finds
+# the two forearms too close in the default workcell (docs/manipulation.md, an open problem):
+# exit 1 with the reason.
+foreach(i 1 3)
   math(EXPR _f "${i} - 1")
   kpo_cli_test(NAME commands.overhand.step${i} EXIT 0
     STDOUT "grasp G: .*cross C: .*destination D: .*1\\. (main|helper) grasp_rope x=0\\.[0-9]+ .*main release_rope\n.*main arm: [0-9]+ samples, .*within limits yes, speeds yes.*clearance: links"
@@ -47,7 +50,7 @@ foreach(i 1 2 3)
          --camera ${_cam})
   list(APPEND _commands_tests cli.commands.overhand.step${i})
 endforeach()
-foreach(i 1 2 3 4)
+foreach(i 1 3)
   math(EXPR _f "${i} - 1")
   kpo_cli_test(NAME commands.figure_eight.step${i} EXIT 0
     STDOUT "main release_rope\n.*within limits yes, speeds yes"
@@ -55,9 +58,17 @@ foreach(i 1 2 3 4)
          --camera ${_cam})
   list(APPEND _commands_tests cli.commands.figure_eight.step${i})
 endforeach()
+foreach(i 2 4)
+  math(EXPR _f "${i} - 1")
+  kpo_cli_test(NAME commands.figure_eight.step${i} EXIT 1
+    STDOUT "helper grasp_rope .*not executable: the arms come within -?[0-9.]+ m of each other \\(main link [0-9] - helper "
+    ARGS commands --plan ${_e}_plan.json --step ${i} --present ${_e}_${_f}_rgb.png:${_e}_${_f}_height.png
+         --camera ${_cam})
+  list(APPEND _commands_tests cli.commands.figure_eight.step${i})
+endforeach()
 # Step 2 of the overhand goes under: the helper arm holds the crossed segment up.
-kpo_cli_test(NAME commands.overhand.under EXIT 0
-  STDOUT "1\\. helper grasp_rope .*\n2\\. helper lift_rope dz=0\\.0600\n3\\. main grasp_rope .*helper move_rope .*\n[0-9]+\\. helper release_rope\nmain arm: .*helper arm: "
+kpo_cli_test(NAME commands.overhand.under EXIT 1
+  STDOUT "1\\. helper grasp_rope .*\n2\\. helper lift_rope dz=0\\.0600\n3\\. main grasp_rope .*helper move_rope .*\n[0-9]+\\. helper release_rope\nmain arm: .*helper arm: .*not executable: the arms come within"
   ARGS commands --plan ${_o}_plan.json --step 2 --present ${_o}_1_rgb.png:${_o}_1_height.png --camera ${_cam})
 kpo_cli_test(NAME commands.overhand.json EXIT 0
   STDOUT "^\\{\"parameters\":\\{\"grasp\":\\{\"x\":0\\.[0-9]+,\"y\":[-0-9.e]+,\"z\":[0-9.e-]+,\"theta\":[-0-9.e]+\\},\"cross\":\\{.*\"via\":\\[\\{.*\\}\\]\\},\"commands\":\\[\\{\"arm\":\"main\",\"cmd\":\"grasp_rope\",\"x\":.*\\{\"arm\":\"main\",\"cmd\":\"lift_rope\",\"dz\":0\\.1\\}.*\\{\"arm\":\"main\",\"cmd\":\"release_rope\"\\}\\]\\}\n$"
@@ -73,7 +84,7 @@ kpo_cli_test(NAME commands.wrong_present_state EXIT 2
   STDERR "the present rope \\(2 crossing\\(s\\)\\) is not in the plan's state before step 1 \\(0 crossing\\(s\\)\\)"
   ARGS commands --plan ${_o}_plan.json --step 1 --present ${_o}_2_rgb.png:${_o}_2_height.png --camera ${_cam})
 kpo_cli_test(NAME commands.unreachable EXIT 1
-  STDOUT "not executable: (main|helper) arm cannot reach command 1 \\((grasp_rope approach|grasp_rope)\\) at \\(2\\.[0-9]+, "
+  STDOUT "not executable: (main|helper) arm cannot reach command 1 \\(grasp_rope\\)( approach)? at \\(2\\.[0-9]+, "
   ARGS commands --plan ${_o}_plan.json --step 1 --present ${_o}_0_rgb.png:${_o}_0_height.png
        --camera ${_cf}/far_camera.json)
 kpo_cli_test(NAME commands.missing_plan EXIT 2 STDERR "--plan is required"
