@@ -3,6 +3,7 @@
 /// and K-data from a 3-D rope centreline.
 #pragma once
 
+#include "kpo/geometry/bezier.hpp"
 #include "kpo/geometry/centreline.hpp"
 #include "kpo/geometry/kdata.hpp"
 #include "kpo/geometry/kdata_ops.hpp"

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "kpo/core/assert.hpp"
+#include "kpo/geometry/bezier.hpp"
 #include "kpo/geometry/intersect.hpp"
 #include "kpo/geometry/polyline.hpp"
 
@@ -231,18 +232,7 @@ using layout_problem = std::optional<std::string>;
   return out;
 }
 
-/// Points of the cubic Bézier b0..b3 at `n`+1 parameter values.
-[[nodiscard]] inline std::vector<Eigen::Vector2d> bezier(const Eigen::Vector2d& b0,
-                                                         const Eigen::Vector2d& b1,
-                                                         const Eigen::Vector2d& b2,
-                                                         const Eigen::Vector2d& b3, int n) {
-  std::vector<Eigen::Vector2d> out;
-  out.reserve(static_cast<std::size_t>(n) + 1);
-  for (int i = 0; i <= n; ++i) {
-    const double t = static_cast<double>(i) / n, s = 1 - t;
-    out.push_back(s * s * s * b0 + 3 * s * s * t * b1 + 3 * s * t * t * b2 + t * t * t * b3);
-  }
-  return out;
-}
+/// The cubic Bézier of the layout steps is the library's (kpo/geometry/bezier.hpp).
+using kpo::bezier_points;
 
 }  // namespace kpo::detail::demo

@@ -153,13 +153,15 @@ struct route_target {
   const Eigen::Vector2d side = shape.via * Eigen::Vector2d(-e.y(), e.x());
   const auto curve = [&](double k) {
     if (shape.via == 0)
-      return bezier(p, p + k * chord * shape.w1 * tp, tg.q - k * chord * shape.w2 * tg.u, tg.q,
+      return bezier_points(p, p + k * chord * shape.w1 * tp,
+                           tg.q - k * chord * shape.w2 * tg.u, tg.q,
                     160);
     // Via point V off the middle of P–Q by k·chord, passed parallel to P→Q.
     const Eigen::Vector2d v = 0.5 * (p + tg.q) + k * chord * side;
     const double c1 = (v - p).norm(), c2 = (tg.q - v).norm();
-    std::vector<Eigen::Vector2d> a = bezier(p, p + shape.w1 * c1 * tp, v - 0.4 * c1 * e, v, 80);
-    append_tail(a, bezier(v, v + 0.4 * c2 * e, tg.q - shape.w2 * c2 * tg.u, tg.q, 80));
+    std::vector<Eigen::Vector2d> a =
+        bezier_points(p, p + shape.w1 * c1 * tp, v - 0.4 * c1 * e, v, 80);
+    append_tail(a, bezier_points(v, v + 0.4 * c2 * e, tg.q - shape.w2 * c2 * tg.u, tg.q, 80));
     return a;
   };
   double klo = 0, khi = 4.0;

@@ -39,7 +39,7 @@ namespace kpo::detail::demo {
     const Eigen::Vector2d tip = p + uniform(rng, 0.55, 0.85) * want * rotated(tp, 0.5 * turn);
     const double chord = (tip - p).norm();
     const auto curve = [&](double k) {
-      return bezier(p, p + k * chord * tp, tip - k * chord * heading, tip, 160);
+      return bezier_points(p, p + k * chord * tp, tip - k * chord * heading, tip, 160);
     };
     double klo = 0, khi = 3;
     if (polyline_length(curve(khi)) < want) continue;
