@@ -154,8 +154,7 @@ struct route_target {
   const auto curve = [&](double k) {
     if (shape.via == 0)
       return bezier_points(p, p + k * chord * shape.w1 * tp,
-                           tg.q - k * chord * shape.w2 * tg.u, tg.q,
-                    160);
+                           tg.q - k * chord * shape.w2 * tg.u, tg.q, 160);
     // Via point V off the middle of P–Q by k·chord, passed parallel to P→Q.
     const Eigen::Vector2d v = 0.5 * (p + tg.q) + k * chord * side;
     const double c1 = (v - p).norm(), c2 = (tg.q - v).norm();
