@@ -1,4 +1,4 @@
-// The vision pipeline (SPEC §7, docs/vision.md): frame → K-data on rendered 640×480 and
+// The vision pipeline (docs/vision.md): frame → K-data on rendered 640×480 and
 // 1280×960 frames, its stages, and Hilditch thinning (kpo's fast and reference versions)
 // against OpenCV's cv::ximgproc::thinning (Zhang–Suen, Guo–Hall) on the same masks.
 // Each benchmark cycles through 9 frames with 0..8 crossings; medians of 5 repetitions.

@@ -1,6 +1,7 @@
-// 01_pdata: the topological state of a rope (P-data, SPEC §3) and the five movement
-// primitives (SPEC §4). Parses the thesis' Fig. 3.3, reads it back through the accessors,
-// applies one primitive of each kind and undoes them with the thesis' transition functions.
+// 01_pdata: the topological state of a rope (P-data, docs/topology.md#p-data) and the five movement
+// primitives (docs/topology.md#moves). Parses the thesis' Fig. 3.3, reads it back through the
+// accessors, applies one primitive of each kind and undoes them with the thesis' transition
+// functions.
 #include <iostream>
 
 #include "kpo/topology.hpp"
@@ -30,8 +31,9 @@ int main() {
     std::cout << "rejected: " << e.what() << '\n';
   }
 
-  // One movement primitive of each kind, in the text form of SPEC §4. Call apply qualified:
-  // `move` is a std::variant, so an unqualified apply(p, m) would also find std::apply.
+  // One movement primitive of each kind, in the text form (docs/topology.md#move-text-forms). Call
+  // apply qualified: `move` is a std::variant, so an unqualified apply(p, m) would also find
+  // std::apply.
   for (const char* text :
        {"R1 s=3 first=upper sign=+", "R2 s=2 u=5 top=u pairing=antiparallel sign=-",
         "R3 i=2 j=6 k=4", "Cs s=3 terminal=under sign=-", "Ce s=2 terminal=over sign=+"}) {
@@ -52,7 +54,7 @@ int main() {
     }
   }
 
-  // The R3 triangle of Fig. 3.3 (type F, legal by the sign rule of SPEC §4).
+  // The R3 triangle of Fig. 3.3 (type F, legal by the sign rule of docs/topology.md#r3).
   for (const kpo::r3_move& m : kpo::r3_moves(fig))
     std::cout << "\nR3 candidate " << kpo::to_string(m) << ": type "
               << static_cast<char>(*kpo::r3_type_of(fig, m)) << '\n';

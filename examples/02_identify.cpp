@@ -1,10 +1,11 @@
-// 02_identify: turning a demonstration into a plan (SPEC §4, §8). A "demonstration" here is a
-// sequence of P-data (in the full system they come from camera frames); identification names
-// the movement primitive behind each step. Shows the ambiguous case (a curl on a terminal
-// segment is also a Cross move), an inverse step, a step seen from the other end, and writes
-// one SVG Gauss diagram per step (identify_step_N.svg): the rope is the horizontal line from
-// the start terminal (left) to the end terminal (right), each arc joins the two passages of a
-// crossing (blue +, red −), a filled dot is the upper passage; the step's new passages are bold.
+// 02_identify: turning a demonstration into a plan (docs/topology.md#identification-contract,
+// docs/planning.md). A "demonstration" here is a sequence of P-data (in the full system they come
+// from camera frames); identification names the movement primitive behind each step. Shows the
+// ambiguous case (a curl on a terminal segment is also a Cross move), an inverse step, a step seen
+// from the other end, and writes one SVG Gauss diagram per step (identify_step_N.svg): the rope is
+// the horizontal line from the start terminal (left) to the end terminal (right), each arc joins
+// the two passages of a crossing (blue +, red −), a filled dot is the upper passage; the step's new
+// passages are bold.
 #include <fstream>
 #include <iostream>
 #include <set>
@@ -15,7 +16,8 @@
 
 namespace {
 
-// The passages a forward move inserts, in the numbering of the state after it (SPEC §4).
+// The passages a forward move inserts, in the numbering of the state after it
+// (docs/topology.md#moves).
 std::set<int> new_passages(const kpo::move& m, int n_after) {
   if (const auto* r1 = std::get_if<kpo::r1_move>(&m)) return {r1->s, r1->s + 1};
   if (const auto* r2 = std::get_if<kpo::r2_move>(&m))

@@ -1,5 +1,5 @@
-// 10_invariants: which knot has the robot tied? (SPEC §5.) Ties an overhand knot the way a
-// hand does — the end terminal crosses over the rope's start, then dives under the loop — and
+// 10_invariants: which knot has the robot tied? (docs/invariants.md.) Ties an overhand knot the way
+// a hand does — the end terminal crosses over the rope's start, then dives under the loop — and
 // after every step prints the planar map's faces, the legal moves, the over/under closures and
 // their invariants with the knot's name from the KnotInfo-derived table. Ends with the trefoil
 // and figure-eight knots read from the table itself, and the fast Jones polynomial of a random

@@ -1,4 +1,4 @@
-// The vision pipeline of SPEC §7 on a rendered frame: a random rope with three crossings is
+// The vision pipeline (docs/vision.md) on a rendered frame: a random rope with three crossings is
 // rendered with 1 mm height noise and missing depth, turned into K-data and P-data, compared
 // with the ground truth, and every stage is written as a picture into the current directory
 // (vision_mask.png, vision_skeleton.png, vision_graph.png, vision_trace.png, vision_kdata.svg;
@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
   const kpo::rope_renderer renderer(cam, look);
   const kpo::rendered_frame f = renderer.render(g.centreline, /*noise_seed=*/3);
 
-  // The start terminal: the rope end nearest the truth's start (SPEC §7).
+  // The start terminal: the rope end nearest the truth's start (docs/vision.md).
   kpo::pipeline_options opt;
   opt.start = g.truth_kdata.points.front().table;
   const kpo::pipeline_stages st = kpo::extract_kdata_stages(f.image.view(), cam, opt);

@@ -1,7 +1,7 @@
-// 40_pa10_ik: the PA10-7C kinematics policy (SPEC §9) — forward kinematics, the closed-form
-// inverse with its redundancy made explicit (branches, arm angle, feasible arm-angle
-// intervals), the two selection policies, the symmetric rope grip, and the answers for poses
-// the arm cannot take.
+// 40_pa10_ik: the PA10-7C kinematics policy (docs/kinematics.md#pa10-parameters) — forward
+// kinematics, the closed-form inverse with its redundancy made explicit (branches, arm angle,
+// feasible arm-angle intervals), the two selection policies, the symmetric rope grip, and the
+// answers for poses the arm cannot take.
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -19,7 +19,9 @@ void print_q(const char* what, const Eigen::Matrix<double, 7, 1>& q) {
 }  // namespace
 
 int main() {
-  const kpo::pa10 arm;  // SPEC §9 parameters; kpo::pa10_parameters::simulator() for the other set
+  // the parameters of docs/kinematics.md#pa10-parameters; kpo::pa10_parameters::simulator() for the
+  // other set
+  const kpo::pa10 arm;
 
   // Forward kinematics: the hand pose of a configuration.
   Eigen::Matrix<double, 7, 1> q;

@@ -1,6 +1,6 @@
-// 41_hand_rotation: why the choice among the PA10's solutions matters (thesis §5.4, SPEC §9).
-// One table-top Cross move — grasp, lift, a Bézier to the cross point with the hand along the
-// rope, put down — executed three ways:
+// 41_hand_rotation: why the choice among the PA10's solutions matters (thesis §5.4,
+// docs/kinematics.md#solution-choice). One table-top Cross move — grasp, lift, a Bézier to the
+// cross point with the hand along the rope, put down — executed three ways:
 //   pose by pose  every command pose solved on its own (maximum margin), joints interpolated;
 //   greedy        every command pose solved from the previous one (nearest), no lookahead;
 //   deliberate    kpo::plan_joint_path: one branch, the hand yaw branch and the joint-7 turn

@@ -1,4 +1,4 @@
-// `kpo invariants FILE [--json]` (SPEC §10): crossings, writhe, realisability, the virtual
+// `kpo invariants FILE [--json]` (docs/cli.md): crossings, writhe, realisability, the virtual
 // closure's normalised bracket and, for realisable input, the over and under closures' Jones
 // and Alexander polynomials, determinants and knot names.
 #include <string>

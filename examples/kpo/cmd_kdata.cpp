@@ -1,6 +1,6 @@
 // `kpo kdata --rgb F --height F --camera F [--background F] [--mask F] [--start X,Y]
-// [--debug DIR] [--json]` (SPEC §10): one frame to K-data and P-data through the vision
-// pipeline of SPEC §7 (docs/vision.md).
+// [--debug DIR] [--json]` (docs/cli.md): one frame to K-data and P-data through the vision
+// pipeline (docs/vision.md).
 //
 // Text output: the K-data as comment lines (`#`), then the P-data's three rows, so the output
 // is itself a P-data file. JSON: {"kdata": {...}, "pdata": {"sigma": [...], "attr": [...]}}.
@@ -184,7 +184,7 @@ int run(kpo::tool::context& ctx) {
 const kpo::tool::registrar reg{
     "kdata",
     "--rgb F --height F --camera F [--background F] [--mask F] [--start X,Y] [--debug DIR] "
-    "[--json]  one frame to K-data and P-data (SPEC §7)",
+    "[--json]  one frame to K-data and P-data (see docs/vision.md)",
     &run};
 
 }  // namespace

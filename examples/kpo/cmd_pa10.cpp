@@ -1,10 +1,12 @@
 // `kpo pa10 fk Q1…Q7` and `kpo pa10 ik --position X Y Z --rotation R11…R33 [--seed Q1…Q7]`
-// (SPEC §10): forward and inverse kinematics of the PA10-7C (SPEC §9).
+// (docs/cli.md): forward and inverse kinematics of the PA10-7C
+// (docs/kinematics.md#pa10-parameters).
 //
-// Units: joint angles are human-facing, so they are in DEGREES on input and output (SPEC §2);
-// `--radians` switches both to radians. Positions are metres, the rotation is the 3×3 matrix
-// of the tool frame in the base frame, row by row (R11 R12 R13 R21 … R33). `--model simulator`
-// selects the 0.315/0.45/0.50/0.08 m geometry instead of SPEC §9's.
+// Units: joint angles are human-facing, so they are in DEGREES on input and output
+// (docs/conventions.md#frames-and-units); `--radians` switches both to radians. Positions are
+// metres, the rotation is the 3×3 matrix of the tool frame in the base frame, row by row (R11 R12
+// R13 R21 … R33). `--model simulator` selects the 0.315/0.45/0.50/0.08 m geometry instead of that
+// of docs/kinematics.md#pa10-parameters.
 //
 // ik without --seed returns the maximum-margin solution; with --seed, the solution that
 // continues the seed (its branch and the nearest arm angle). Exit 1 when the pose has no

@@ -1,5 +1,5 @@
 // `kpo apply FILE MOVE... [--json]` and `kpo identify BEFORE AFTER [--either-end] [--json]`
-// (SPEC §10): apply movement primitives to a P-data file, and name the primitive that explains a
+// (docs/cli.md): apply movement primitives to a P-data file, and name the primitive that explains a
 // step between two P-data files. Files may be `-` for standard input.
 #include <iostream>
 #include <string>

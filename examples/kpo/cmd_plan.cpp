@@ -1,7 +1,7 @@
-// `kpo plan --camera F [--start X,Y] FRAME... [--svg FILE] [--json]` (SPEC §10, §8): a
-// demonstration — frames FRAME = rgb.png:height.png in order — to a knot-tying plan: the states'
-// P-data, the movement primitive(s) of every step, the Cross moves' object-level parameters and
-// the final over-closure knot (docs/planning.md).
+// `kpo plan --camera F [--start X,Y] FRAME... [--svg FILE] [--json]` (docs/cli.md,
+// docs/planning.md): a demonstration — frames FRAME = rgb.png:height.png in order — to a knot-tying
+// plan: the states' P-data, the movement primitive(s) of every step, the Cross moves' object-level
+// parameters and the final over-closure knot (docs/planning.md).
 //
 // Text output: one line per state and per step, then the knot. JSON: the plan file of
 // kpo/io/plan_json.hpp, {"states": [pdata...], "steps": [{"moves": [...], "cross": {...}}],

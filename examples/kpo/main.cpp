@@ -1,4 +1,4 @@
-// kpo — the command-line tool of SPEC §10. `kpo SUBCOMMAND ARGS…`; `kpo help` lists them.
+// kpo — the command-line tool (docs/cli.md). `kpo SUBCOMMAND ARGS…`; `kpo help` lists them.
 // Exit codes: 0 success, 1 a well-formed question whose answer is "no", 2 bad input (message
 // on stderr, nothing on stdout). Subcommands live in cmd_<name>.cpp and register themselves.
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Shared plumbing of the kpo command-line tool (SPEC §10): argument handling, input files
+// Shared plumbing of the kpo command-line tool (docs/cli.md): argument handling, input files
 // ("-" = stdin), and the error types that map onto exit codes. Each subcommand lives in its own
 // cmd_<name>.hpp and is listed once in main.cpp.
 #pragma once
@@ -30,7 +30,7 @@ class usage_error : public kpo::invalid_input {
   using kpo::invalid_input::invalid_input;
 };
 
-/// Exit codes of SPEC §10.
+/// Exit codes (docs/cli.md#exit-codes).
 enum exit_code : int { success = 0, answer_no = 1, bad_input = 2 };
 
 /// What a subcommand gets: its arguments (without the subcommand's name), and the stream to
@@ -42,8 +42,8 @@ struct context {
   std::istream& in;
 };
 
-/// A subcommand: `run` returns 0 or 1 (SPEC §10) and throws `kpo::invalid_input` (or a
-/// derived type such as `usage_error`) on bad input.
+/// A subcommand: `run` returns 0 or 1 (docs/cli.md#exit-codes) and throws `kpo::invalid_input` (or
+/// a derived type such as `usage_error`) on bad input.
 struct command {
   std::string name;
   std::string synopsis;

@@ -1,6 +1,6 @@
 /// @file
-/// Umbrella header of the geometry layer: K-data (SPEC §6), its operations, K-data → P-data
-/// and K-data from a 3-D rope centreline.
+/// Umbrella header of the geometry layer: K-data (docs/vision-data.md#k-data), its operations,
+/// K-data → P-data and K-data from a 3-D rope centreline.
 #pragma once
 
 #include "kpo/geometry/bezier.hpp"

@@ -1,6 +1,6 @@
 /// @file
 /// Umbrella header of the planning layer: demonstrations to plans with object-level parameters
-/// (SPEC §8, thesis §2, §3, §4.2).
+/// (docs/planning.md#object-level-parameters, thesis §2, §3, §4.2).
 #pragma once
 
 #include "kpo/planning/object_parameters.hpp"

@@ -1,4 +1,4 @@
-# kpo invariants FILE [--json] (SPEC §10).
+# kpo invariants FILE [--json] (docs/cli.md).
 kpo_cli_test(NAME invariants.trefoil.json EXIT 0
   STDOUT "^\\{\"crossings\":3,\"writhe\":3,\"realisable\":true,\"bracket_virtual\":\\{\"-16\":-1,\"-12\":1,\"-4\":1\\},\"over\":\\{\"jones\":\\{\"1\":1,\"3\":1,\"4\":-1\\},\"alexander\":\\{\"-1\":1,\"0\":-1,\"1\":1\\},\"determinant\":3,\"knot\":\\{\"name\":\"3_1\",\"mirror\":false\\}\\},\"under\":\\{\"jones\":\\{\"1\":1,\"3\":1,\"4\":-1\\}"
   ARGS invariants @DATA@/invariants_trefoil.pdata --json)

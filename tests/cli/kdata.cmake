@@ -1,4 +1,4 @@
-# kpo kdata (SPEC §10, docs/vision.md). The frames in tests/data/kdata/ were written by
+# kpo kdata (docs/cli.md, docs/vision.md). The frames in tests/data/kdata/ were written by
 #   example_21_vision_pipeline --test-data tests/data/kdata
 # (a 240×180 rendering of a rope with two crossings, σ = 1 mm height noise and missing depth;
 # its table alone; its exact mask; two separate ropes; the ground truth from both ends).

@@ -1,5 +1,5 @@
 # kpo pa10 fk Q1..Q7 / kpo pa10 ik --position X Y Z --rotation R11..R33 [--seed Q1..Q7]
-# (SPEC §10). Joint angles in degrees unless --radians.
+# (docs/cli.md). Joint angles in degrees unless --radians.
 kpo_cli_test(NAME pa10.fk.zero EXIT 0
   STDOUT "^position 0 0 1\\.317\nrotation\n  1 0 0\n  0 1 0\n  0 0 1\n$"
   ARGS pa10 fk 0 0 0 0 0 0 0)

@@ -1,4 +1,4 @@
-# kpo apply / kpo identify (SPEC §10). Data: tests/data/pdata/.
+# kpo apply / kpo identify (docs/cli.md). Data: tests/data/pdata/.
 set(_fig "@DATA@/pdata/fig3_3.pdata")
 set(_ce2 "@DATA@/pdata/fig3_3_ce2.pdata")
 

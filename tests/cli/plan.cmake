@@ -1,4 +1,4 @@
-# kpo plan --camera F [--start X,Y] FRAME... [--svg FILE] [--json] (SPEC §10). The frames are
+# kpo plan --camera F [--start X,Y] FRAME... [--svg FILE] [--json] (docs/cli.md). The frames are
 # the bundled overhand demonstration, rendered at test time by examples/30_demonstrations.cpp
 # into ${CMAKE_CURRENT_BINARY_DIR}/plan_frames (fixture kpo_plan_frames).
 set(_pf ${CMAKE_CURRENT_BINARY_DIR}/plan_frames)

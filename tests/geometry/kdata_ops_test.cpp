@@ -1,4 +1,5 @@
-// K-data operations (SPEC §6): validation, arc lengths, fractions, projection, reversal.
+// K-data operations (docs/vision-data.md#k-data): validation, arc lengths, fractions, projection,
+// reversal.
 #include "kpo/geometry/kdata_ops.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,4 +1,5 @@
-// K-data → P-data (SPEC §6): pairing, vertical positions, signs per SPEC §2.
+// K-data → P-data (docs/vision-data.md#kdata-to-pdata): pairing, vertical positions, signs per the
+// crossing-sign convention (docs/topology.md#crossing-sign).
 #include "kpo/geometry/kdata_to_pdata.hpp"
 
 #include <catch2/catch.hpp>
@@ -10,7 +11,7 @@
 using Catch::Matchers::Contains;
 using V = Eigen::Vector2d;
 
-TEST_CASE("crossing_sign follows SPEC §2", "[geometry][kdata][example]") {
+TEST_CASE("crossing_sign follows the crossing-sign convention", "[geometry][kdata][example]") {
   // the standard positive crossing: over strand bottom-left → top-right, under bottom-right →
   // top-left
   CHECK(kpo::crossing_sign(V(1, 1), V(-1, 1)) == 1);

@@ -12,7 +12,7 @@
 using Catch::Matchers::Contains;
 using nlohmann::json;
 
-TEST_CASE("camera files round-trip (SPEC §2)", "[io][json][example]") {
+TEST_CASE("camera files round-trip (the camera model)", "[io][json][example]") {
   const json j = json::parse(R"({"meters_per_pixel": 0.0015, "origin": [-0.4, 0.3],
                                  "height_scale": 0.0001, "comment": "ignored"})");
   const kpo::camera cam = j.get<kpo::camera>();
@@ -71,7 +71,7 @@ TEST_CASE("bad camera files name the field", "[io][json][error]") {
   CHECK_THROWS_WITH(kpo::read_camera(dir.file("absent.json")), Contains("cannot open"));
 }
 
-TEST_CASE("P-data JSON round-trips (SPEC §10)", "[io][json][example]") {
+TEST_CASE("P-data JSON round-trips (the P-data JSON form)", "[io][json][example]") {
   const kpo::pdata p = kpo::pdata::parse("1 2 3 4 5 6\n4 5 6 1 2 3\n3 1 2 4 2 1\n");
   const json j = p;
   CHECK(j.dump() == R"({"attr":[3,1,2,4,2,1],"sigma":[4,5,6,1,2,3]})");

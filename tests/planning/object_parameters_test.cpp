@@ -1,5 +1,6 @@
-// Object-level parameters of Cross moves (SPEC §8): hand-made K-data with known answers, the
-// start-terminal case as the reversal of the end-terminal case, and bad input.
+// Object-level parameters of Cross moves (docs/planning.md#object-level-parameters): hand-made
+// K-data with known answers, the start-terminal case as the reversal of the end-terminal case, and
+// bad input.
 #include "kpo/planning/object_parameters.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,4 +1,4 @@
-// Planning from rendered frames (SPEC §8, thesis §5.3): random demonstrations through the
+// Planning from rendered frames (docs/planning.md, thesis §5.3): random demonstrations through the
 // renderer and the vision pipeline give exactly the generated plans within the parameter
 // tolerances; the bundled knots give their plans and knot names; a frame with two ropes and a
 // jump of two crossings give clear errors.

@@ -1,4 +1,4 @@
-// Planning from K-data sequences (SPEC §8): exact K-data of generated demonstrations give
+// Planning from K-data sequences (docs/planning.md): exact K-data of generated demonstrations give
 // exactly the generated plans; tracking of the start terminal; frames with the same topology
 // are one state; an unexplained step is reported with both states.
 #include <catch2/catch.hpp>

@@ -22,11 +22,12 @@ kpo::plan overhand_plan() {
 
 }  // namespace
 
-TEST_CASE("The overhand plan in JSON: SPEC §10 shape and an exact round trip",
+TEST_CASE("The overhand plan in JSON: the documented shape and an exact round trip",
           "[planning][io][example]") {
   const kpo::plan p = overhand_plan();
   const nlohmann::ordered_json j = kpo::plan_to_json(p);
-  // SPEC §10: {"states": [pdata…], "steps": [{"moves": [...], "cross": {...}}]} first.
+  // The plan JSON form (docs/cli.md#json-plan): {"states": [pdata…], "steps": [{"moves": [...],
+  // "cross": {...}}]} first.
   auto it = j.begin();
   CHECK(it.key() == "states");
   CHECK((++it).key() == "steps");

@@ -27,8 +27,8 @@ std::vector<Eigen::Isometry3d> sweep(const Eigen::Vector3d& a, const Eigen::Vect
   return out;
 }
 
-// A Cross move as the manipulation layer commands it (thesis §4.3–4.5, SPEC §9): grasp on the
-// table, lift 0.10 m, a cubic Bézier in the lifted plane from the grasp point to the cross
+// A Cross move as the manipulation layer commands it (thesis §4.3–4.5, docs/manipulation.md): grasp
+// on the table, lift 0.10 m, a cubic Bézier in the lifted plane from the grasp point to the cross
 // point with the hand along the tangent, then on to the destination; the hand yaw follows the
 // rope direction (the Bézier tangent).
 std::vector<Eigen::Isometry3d> cross_move(const Eigen::Vector2d& g, double ang_g,

@@ -1,4 +1,5 @@
-// Alexander polynomial (Conway-normalised) and determinant of classical diagrams (SPEC §5, §10).
+// Alexander polynomial (Conway-normalised) and determinant of classical diagrams
+// (docs/invariants.md#alexander).
 #include "kpo/topology/alexander.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,4 +1,5 @@
-// Closed diagrams, PD import, cutting open, and the virtual / over / under closures (SPEC §5).
+// Closed diagrams, PD import, cutting open, and the virtual / over / under closures
+// (docs/invariants.md#closures).
 #include "kpo/topology/closure.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,6 +1,6 @@
-// Movement primitive identification (SPEC §4's contract): hand-worked examples, the degenerate
-// rope of identical curls, and property tests of the fast identification against the thesis'
-// try-every-candidate oracle.
+// Movement primitive identification (the contract in docs/topology.md#identification-contract):
+// hand-worked examples, the degenerate rope of identical curls, and property tests of the fast
+// identification against the thesis' try-every-candidate oracle.
 #include "kpo/topology/identify.hpp"
 
 #include <catch2/catch.hpp>
@@ -66,7 +66,8 @@ TEST_CASE("identify: one example of each kind", "[topology][identify][example]")
   // an interior curl: only R1 explains it
   CHECK(texts(both(fig33, kpo::apply(fig33, parse_move("R1 s=3 first=upper sign=+")))) ==
         strings{"R1 s=3 first=upper sign=+"});
-  // a curl on a terminal segment is also a Cross move of that terminal (SPEC §11.5)
+  // a curl on a terminal segment is also a Cross move of that terminal
+  // (docs/topology.md#corrections, item 5)
   CHECK(texts(both(fig33, kpo::apply(fig33, parse_move("R1 s=1 first=upper sign=+")))) ==
         strings{"R1 s=1 first=upper sign=+", "Cs s=1 terminal=over sign=+"});
   CHECK(texts(both(fig33, kpo::apply(fig33, parse_move("R1 s=7 first=lower sign=-")))) ==

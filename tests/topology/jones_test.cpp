@@ -1,4 +1,5 @@
-// Kauffman bracket (state sum and production programme) and the Jones polynomial (SPEC §5).
+// Kauffman bracket (state sum and production programme) and the Jones polynomial
+// (docs/invariants.md#jones).
 #include "kpo/topology/jones.hpp"
 
 #include <algorithm>
@@ -37,7 +38,7 @@ pdata random_gauss_code(int m, std::mt19937& rng) {
 
 TEST_CASE("bracket: the trefoil and the figure eight", "[topology][jones][example]") {
   const closed_diagram right = kpo::find_knot("3_1")->diagram();
-  // f(A) = A^-4 + A^-12 - A^-16 and V(t) = t + t^3 - t^4 (SPEC §2).
+  // f(A) = A^-4 + A^-12 - A^-16 and V(t) = t + t^3 - t^4 (docs/topology.md#crossing-sign).
   CHECK(kpo::normalised_bracket_state_sum(right) == laurent::parse("A^-4 + A^-12 - A^-16", "A"));
   CHECK(kpo::normalised_bracket(right) == kpo::normalised_bracket_state_sum(right));
   CHECK(kpo::jones(right) == laurent::parse("t + t^3 - t^4"));

@@ -1,5 +1,5 @@
-// Legal moves (SPEC §5): enumeration against brute force, and the invariants that Reidemeister
-// moves keep, checked with kpo's own random generators (kpo/testing/*.hpp).
+// Legal moves (docs/invariants.md#legal-moves): enumeration against brute force, and the invariants
+// that Reidemeister moves keep, checked with kpo's own random generators (kpo/testing/*.hpp).
 #include "kpo/topology/legal_moves.hpp"
 
 #include <catch2/catch.hpp>

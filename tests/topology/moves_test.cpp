@@ -1,5 +1,5 @@
-// Movement primitives (SPEC §4): hand-worked examples of every kind, the R3 types A–H, the
-// transition functions, the text form, and bad parameters.
+// Movement primitives (docs/topology.md#moves): hand-worked examples of every kind, the R3 types
+// A–H, the transition functions, the text form, and bad parameters.
 #include "kpo/topology/moves.hpp"
 
 #include <catch2/catch.hpp>
@@ -82,7 +82,8 @@ TEST_CASE("R2 with s = u folds one segment over itself", "[topology][moves][exam
 }
 
 TEST_CASE("Cross moves on Fig. 3.3, worked by hand", "[topology][moves][example]") {
-  // Cs s=3 under: new 1 (lower) paired with 4; old p<3 -> p+1, p>=3 -> p+2 (SPEC §11.1)
+  // Cs s=3 under: new 1 (lower) paired with 4; old p<3 -> p+1, p>=3 -> p+2
+  // (docs/topology.md#corrections, item 1)
   CHECK(kpo::apply(fig33, parse_move("Cs s=3 terminal=under sign=-")) ==
         rows({4, 6, 7, 1, 8, 2, 3, 5}, {2, 3, 1, 1, 2, 4, 2, 1}));
   // Ce s=2 over: new 8 (upper) paired with 2; old p>=2 -> p+1

@@ -1,4 +1,4 @@
-// P-data: validation, text form, reversal, equality and hashing (SPEC §3).
+// P-data: validation, text form, reversal, equality and hashing (docs/topology.md#p-data).
 #include "kpo/topology/pdata.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,4 +1,5 @@
-// Planar map of a P-data (SPEC §5): rotation system, faces, realisability, dual routes.
+// Planar map of a P-data (docs/invariants.md#planar-map): rotation system, faces, realisability,
+// dual routes.
 #include "kpo/topology/planar_map.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,4 +1,5 @@
-// Stage 1 (SPEC §7): background subtraction, the table model, mask cleanup and the rope width.
+// Stage 1 (docs/vision.md): background subtraction, the table model, mask cleanup and the rope
+// width.
 #include "kpo/vision/background.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,4 +1,5 @@
-// The camera model of SPEC §2: orthographic mapping, homography, height units.
+// The camera model (docs/vision-data.md#camera-file): orthographic mapping, homography, height
+// units.
 #include "kpo/vision/camera.hpp"
 
 #include <Eigen/Geometry>
@@ -9,7 +10,7 @@
 
 using Catch::Matchers::Contains;
 
-TEST_CASE("orthographic mapping follows SPEC §2", "[vision][camera][example]") {
+TEST_CASE("orthographic mapping follows the camera model", "[vision][camera][example]") {
   const kpo::camera cam(0.002, Eigen::Vector2d(-0.3, 0.5), 0.0001);
   // x = origin_x + s·u, y = origin_y − s·v
   const Eigen::Vector2d t = cam.to_table(Eigen::Vector2d(100, 50));

@@ -1,5 +1,5 @@
-// Compile-time tests of the vision concepts (STYLE §6): the archetype and the shipped model
-// satisfy ImageSource, plain types do not.
+// Compile-time tests of the vision concepts (docs/architecture.md#tests): the archetype and the
+// shipped model satisfy ImageSource, plain types do not.
 #include "kpo/vision/concepts.hpp"
 
 #include <catch2/catch.hpp>

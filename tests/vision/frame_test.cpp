@@ -1,4 +1,4 @@
-// Frames: validation of the RGB + height pair (SPEC §2, §7).
+// Frames: validation of the RGB + height pair (docs/vision-data.md#frames, docs/vision.md).
 #include "kpo/vision/frame.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,5 +1,5 @@
-// Hilditch thinning (SPEC §7 stage 2): known patterns, topology preservation, and the fast
-// border-list version against the plain reference on random masks.
+// Hilditch thinning (stage 2 of docs/vision.md): known patterns, topology preservation, and the
+// fast border-list version against the plain reference on random masks.
 #include "kpo/vision/hilditch.hpp"
 
 #include <catch2/catch.hpp>

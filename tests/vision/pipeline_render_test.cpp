@@ -1,5 +1,5 @@
-// The whole pipeline (SPEC §7) on frames from the renderer (kpo/sim) with exact ground truth:
-// 0–8 crossings, rope widths 6–20 px, σ = 1 mm height noise, missing-depth holes. The full
+// The whole pipeline (docs/vision.md) on frames from the renderer (kpo/sim) with exact ground
+// truth: 0–8 crossings, rope widths 6–20 px, σ = 1 mm height noise, missing-depth holes. The full
 // acceptance count (≥ 500 frames) is example 22 (docs/vision.md records it).
 #include <catch2/catch.hpp>
 #include <string>

@@ -1,5 +1,5 @@
-// Stages 8 and 9 (SPEC §7): tracing through crossings, start terminal, over/under from heights;
-// and the whole pipeline on hand-made rope pictures, including its errors.
+// Stages 8 and 9 (docs/vision.md): tracing through crossings, start terminal, over/under from
+// heights; and the whole pipeline on hand-made rope pictures, including its errors.
 #include <catch2/catch.hpp>
 #include <random>
 

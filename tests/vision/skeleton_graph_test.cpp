@@ -1,4 +1,4 @@
-// Stages 3–7 (SPEC §7): point extraction, segment generation, spur removal, double-count
+// Stages 3–7 (docs/vision.md): point extraction, segment generation, spur removal, double-count
 // removal and point merging, on hand-drawn skeletons and thinned hand-drawn masks.
 #include <catch2/catch.hpp>
 

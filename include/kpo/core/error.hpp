@@ -16,8 +16,9 @@ class invalid_input : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-/// A P-data (signed Gauss code of an open rope) that breaks SPEC §3: not an involution, a
-/// fixed point, two uppers at one crossing, rows of different lengths, a non-number …
+/// A P-data (signed Gauss code of an open rope) that breaks the P-data rules
+/// (docs/topology.md#p-data): not an involution, a fixed point, two uppers at one crossing, rows of
+/// different lengths, a non-number …
 class invalid_pdata : public invalid_input {
  public:
   using invalid_input::invalid_input;

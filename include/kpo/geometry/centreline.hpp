@@ -1,7 +1,7 @@
 /// @file
-/// K-data of a 3-D rope centreline (SPEC §6): the self-crossings of its projection on the
-/// table, the vertical position of each passage from the heights, and the direction chains.
-/// The geometric ground truth for a simulated rope, without rendering or vision.
+/// K-data of a 3-D rope centreline (docs/vision-data.md#k-data): the self-crossings of its
+/// projection on the table, the vertical position of each passage from the heights, and the
+/// direction chains. The geometric ground truth for a simulated rope, without rendering or vision.
 #pragma once
 
 #include <Eigen/Core>

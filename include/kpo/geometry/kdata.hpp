@@ -1,5 +1,6 @@
 /// @file
-/// K-data: the geometric state of the rope (SPEC §6, thesis §4.1.1) on Eigen types.
+/// K-data: the geometric state of the rope (docs/vision-data.md#k-data, thesis §4.1.1) on Eigen
+/// types.
 #pragma once
 
 #include <Eigen/Core>
@@ -10,8 +11,9 @@ namespace kpo {
 /// Kind of a K-data point: a terminal, or one of the two passages of a crossing.
 enum class point_kind : unsigned char { start, end, upper, lower };
 
-/// A K-data point: its kind, table position (metres, SPEC §2) and pixel position (u, v).
-/// `partner` is the index of the other passage of the same crossing (0 for terminals).
+/// A K-data point: its kind, table position (metres, docs/conventions.md#frames-and-units) and
+/// pixel position (u, v). `partner` is the index of the other passage of the same crossing (0 for
+/// terminals).
 struct kpoint {
   point_kind kind = point_kind::start;
   Eigen::Vector2d table = Eigen::Vector2d::Zero();

@@ -1,7 +1,7 @@
 /// @file
-/// Operations on K-data (SPEC §6, thesis §4.1.1): validation, segment access, arc lengths,
-/// points and directions at arc-length fractions, projection onto a segment (a segment's chain
-/// as the kernel's `polyline2`, geometry/polyline.hpp), reversal.
+/// Operations on K-data (docs/vision-data.md#k-data, thesis §4.1.1): validation, segment access,
+/// arc lengths, points and directions at arc-length fractions, projection onto a segment (a
+/// segment's chain as the kernel's `polyline2`, geometry/polyline.hpp), reversal.
 #pragma once
 
 #include <Eigen/Core>
@@ -56,9 +56,9 @@ inline const char* kind_word(point_kind k) noexcept {
   return k.points.size() >= 2 ? static_cast<int>(k.points.size()) - 2 : 0;
 }
 
-/// Checks the invariants of SPEC §6: n+2 points (0 = start terminal, n+1 = end terminal, the
-/// others upper or lower passages) and n+1 segments; each passage's `partner` is another
-/// passage whose partner is it, of the opposite kind, at the same table position; terminals
+/// Checks the invariants (docs/vision-data.md#k-data): n+2 points (0 = start terminal, n+1 = end
+/// terminal, the others upper or lower passages) and n+1 segments; each passage's `partner` is
+/// another passage whose partner is it, of the opposite kind, at the same table position; terminals
 /// have partner 0; segment s's chain has ≥ 2 points, starts at point s−1 and ends at point s,
 /// and has one unit direction per chain point; every coordinate is finite.
 /// @throws invalid_kdata (an `invalid_input`) naming the first offending point or segment.
@@ -304,9 +304,9 @@ struct segment_projection {
 
 /// The same rope traced from the other end: point i becomes point n+1−i (the terminals swap
 /// kinds, partners are renumbered), segment s becomes segment n+2−s with its chain reversed
-/// and its directions negated. The K-data counterpart of `pdata::reversed()` (SPEC §3):
-/// `kdata_to_pdata(reversed(k)) == kdata_to_pdata(k).reversed()`. An involution.
-/// Complexity: O(size).
+/// and its directions negated. The K-data counterpart of `pdata::reversed()`
+/// (docs/topology.md#reversal): `kdata_to_pdata(reversed(k)) == kdata_to_pdata(k).reversed()`. An
+/// involution. Complexity: O(size).
 [[nodiscard]] inline kdata reversed(const kdata& k) {
   kdata r;
   const int n = passage_count(k);

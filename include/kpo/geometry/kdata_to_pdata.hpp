@@ -1,6 +1,7 @@
 /// @file
-/// K-data → P-data (SPEC §6, thesis §4.1.1 "K-data and P-data"): pairing of the two points of
-/// each crossing, vertical positions from the point kinds, signs from the direction chains.
+/// K-data → P-data (docs/vision-data.md#kdata-to-pdata, thesis §4.1.1 "K-data and P-data"): pairing
+/// of the two points of each crossing, vertical positions from the point kinds, signs from the
+/// direction chains.
 #pragma once
 
 #include <Eigen/Core>
@@ -17,9 +18,9 @@
 
 namespace kpo {
 
-/// The sign of a crossing (SPEC §2): sign((l_upper × l_lower) · e_z) for the directions of the
-/// upper and lower strands along the tracing direction, e_z towards the viewer. Returns +1, −1,
-/// or 0 when the strands are parallel (|sin| ≤ 1e-9). Complexity: O(1).
+/// The sign of a crossing (docs/topology.md#crossing-sign): sign((l_upper × l_lower) · e_z) for the
+/// directions of the upper and lower strands along the tracing direction, e_z towards the viewer.
+/// Returns +1, −1, or 0 when the strands are parallel (|sin| ≤ 1e-9). Complexity: O(1).
 [[nodiscard]] inline int crossing_sign(const Eigen::Vector2d& upper,
                                        const Eigen::Vector2d& lower) noexcept {
   const double z = cross2(upper, lower);
@@ -50,11 +51,11 @@ namespace detail {
 }
 }  // namespace detail
 
-/// The P-data of a K-data (SPEC §6): passage p (1 ≤ p ≤ n) of the P-data is K-data point p;
-/// σ(p) is its `partner` (which `validate_kdata` checks against the table positions: both
-/// passages of a crossing lie at the same point), the vertical position is its kind, and the
-/// crossing's sign is `crossing_sign` of the rope directions at the upper and lower passage
-/// (`passage_direction`: mean of the direction chains on both sides of the point).
+/// The P-data of a K-data (docs/vision-data.md#kdata-to-pdata): passage p (1 ≤ p ≤ n) of the P-data
+/// is K-data point p; σ(p) is its `partner` (which `validate_kdata` checks against the table
+/// positions: both passages of a crossing lie at the same point), the vertical position is its
+/// kind, and the crossing's sign is `crossing_sign` of the rope directions at the upper and lower
+/// passage (`passage_direction`: mean of the direction chains on both sides of the point).
 /// @throws invalid_kdata from `validate_kdata`, or invalid_input naming the two points of a
 /// crossing whose strands are parallel there (no sign). Complexity: O(size).
 [[nodiscard]] inline pdata kdata_to_pdata(const kdata& k, const kdata_tolerance& tol = {}) {

@@ -1,6 +1,7 @@
 /// @file
-/// JSON forms (nlohmann::json, link `kpo::json`) of the camera file (SPEC §2), P-data
-/// (SPEC §10) and K-data, both directions, plus file helpers.
+/// JSON forms (nlohmann::json, link `kpo::json`) of the camera file
+/// (docs/vision-data.md#camera-file), P-data (docs/cli.md#json-formats) and K-data, both
+/// directions, plus file helpers.
 ///
 /// Not included by `kpo/kpo.hpp`: it needs nlohmann_json. The `to_json`/`from_json` overloads
 /// are nlohmann's ADL hooks, so `nlohmann::json j = cam;` and `j.get<kpo::kdata>()` work.
@@ -116,7 +117,7 @@ auto with_file(const std::string& path, F&& f) -> decltype(f()) {
 
 }  // namespace detail
 
-// --- camera (SPEC §2) ------------------------------------------------------------------------
+// --- camera (docs/vision-data.md#camera-file) ----------------------------------------------------
 
 /// The camera file form: `{"meters_per_pixel": s, "origin": [x, y], "height_scale": h}` plus
 /// `"homography": [[h00, h01, h02], [h10, h11, h12], [h20, h21, h22]]` (pixel→table) when set.
@@ -172,15 +173,16 @@ inline camera camera_from_json(const nlohmann::json& j) {
 /// nlohmann's hook for `j.get<camera>()`. @throws invalid_image as `camera_from_json`.
 inline void from_json(const nlohmann::json& j, camera& c) { c = camera_from_json(j); }
 
-// --- P-data (SPEC §3, §10) ---------------------------------------------------------------------
+// --- P-data (docs/topology.md#p-data, docs/cli.md#json-pdata) ------------------------------------
 
-/// The JSON form of SPEC §10: `{"sigma": [σ(1), …, σ(n)], "attr": [attr(1), …, attr(n)]}`.
+/// The JSON form (docs/cli.md#json-pdata): `{"sigma": [σ(1), …, σ(n)], "attr": [attr(1), …,
+/// attr(n)]}`.
 inline void to_json(nlohmann::json& j, const pdata& p) {
   j = nlohmann::json{{"sigma", p.sigma_row()}, {"attr", nlohmann::json::array()}};
   for (std::uint8_t a : p.attr_row()) j["attr"].push_back(static_cast<int>(a));
 }
 
-/// Parses `{"sigma": [...], "attr": [...]}` and validates it (SPEC §3).
+/// Parses `{"sigma": [...], "attr": [...]}` and validates it (docs/topology.md#p-data).
 /// @throws invalid_pdata naming the missing/malformed field or the first offending column.
 inline pdata pdata_from_json(const nlohmann::json& j) {
   const std::string w = "P-data JSON";
@@ -204,7 +206,7 @@ inline pdata pdata_from_json(const nlohmann::json& j) {
 /// nlohmann's hook for `j.get<pdata>()`. @throws invalid_pdata as `pdata_from_json`.
 inline void from_json(const nlohmann::json& j, pdata& p) { p = pdata_from_json(j); }
 
-// --- K-data (SPEC §6) --------------------------------------------------------------------------
+// --- K-data (docs/vision-data.md#k-data) ---------------------------------------------------------
 
 /// The JSON form of K-data:
 /// `{"points": [{"kind": "start"|"end"|"upper"|"lower", "table": [x, y], "pixel": [u, v],
@@ -356,14 +358,15 @@ inline void write_json_file(const std::string& path, const nlohmann::json& j, in
   if (!f) detail::raise<invalid_input>("'" + path + "': write error");
 }
 
-/// Reads a camera file (SPEC §2).
+/// Reads a camera file (docs/vision-data.md#camera-file).
 /// @throws invalid_image naming the file and field; invalid_input if it is not JSON.
 [[nodiscard]] inline camera read_camera(const std::string& path) {
   const nlohmann::json j = read_json_file(path);
   return detail::with_file(path, [&] { return camera_from_json(j); });
 }
 
-/// Writes a camera file (SPEC §2). @throws invalid_input if it cannot be written.
+/// Writes a camera file (docs/vision-data.md#camera-file). @throws invalid_input if it cannot be
+/// written.
 inline void write_camera(const std::string& path, const camera& c) {
   write_json_file(path, nlohmann::json(c));
 }

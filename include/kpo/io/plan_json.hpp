@@ -1,5 +1,5 @@
 /// @file
-/// JSON form of a knot-tying plan (SPEC §10 `kpo plan`), both directions, so that a plan made
+/// JSON form of a knot-tying plan (docs/cli.md `kpo plan`), both directions, so that a plan made
 /// once from a demonstration can be executed later (link `kpo::json`).
 ///
 /// ```
@@ -59,7 +59,7 @@ inline nlohmann::ordered_json to_ordered(const nlohmann::json& j) {
   return nullptr;
 }
 
-// A P-data in SPEC §10's field order: {"sigma": [...], "attr": [...]}.
+// A P-data in the field order (docs/cli.md#json-pdata): {"sigma": [...], "attr": [...]}.
 inline nlohmann::ordered_json pdata_to_ordered(const pdata& p) {
   nlohmann::ordered_json j;
   j["sigma"] = p.sigma_row();

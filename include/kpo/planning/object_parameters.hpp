@@ -1,6 +1,6 @@
 /// @file
 /// Object-level parameters of a Cross move, measured on the K-data before and after the step
-/// (SPEC §8, thesis §4.2).
+/// (docs/planning.md#object-level-parameters, thesis §4.2).
 #pragma once
 
 #include <cmath>
@@ -26,8 +26,9 @@ enum class rope_terminal : std::uint8_t { start = 0, end = 1 };
   return t == rope_terminal::start ? "start" : "end";
 }
 
-/// The object-level parameters of one Cross move (SPEC §8, thesis §4.2): everything a robot
-/// needs to repeat the move on a rope of another shape, in terms of the rope itself.
+/// The object-level parameters of one Cross move (docs/planning.md#object-level-parameters, thesis
+/// §4.2): everything a robot needs to repeat the move on a rope of another shape, in terms of the
+/// rope itself.
 ///
 /// - `terminal`: the moved terminal;
 /// - `segment`: the crossed segment, numbered in the state *before* the step (1..n+1);
@@ -37,7 +38,7 @@ enum class rope_terminal : std::uint8_t { start = 0, end = 1 };
 /// - `argument`: degrees in (−180, 180], the counter-clockwise angle (table frame, z up) from
 ///   the crossed segment's tracing direction to the terminal's direction at the new crossing,
 ///   the terminal's direction pointing from the crossing towards its tip (the way the hand
-///   carries it, SPEC §9);
+///   carries it, docs/manipulation.md);
 /// - `length` ∈ (0, 1): the arc length from the new crossing to the terminal's tip over the
 ///   rope's length (the length of the new terminal segment).
 struct cross_parameters {
@@ -84,12 +85,13 @@ struct object_parameter_options {
 };
 
 /// Measures the object-level parameters of a Cross move of terminal `t` across segment
-/// `segment` of `before` that turned `before` into `after` (SPEC §8, thesis §4.2).
+/// `segment` of `before` that turned `before` into `after`
+/// (docs/planning.md#object-level-parameters, thesis §4.2).
 ///
-/// The new crossing is found in `after` by its P-data signature (SPEC §4: a Cs move's terminal
-/// passage is passage 1, paired with passage segment+1; a Ce move's is passage n+2, paired with
-/// passage segment). Its table position is mapped onto segment `segment` of `before` by the
-/// nearest point along that segment's chain, which gives `position`; the directions of both
+/// The new crossing is found in `after` by its P-data signature (docs/topology.md#moves: a Cs
+/// move's terminal passage is passage 1, paired with passage segment+1; a Ce move's is passage n+2,
+/// paired with passage segment). Its table position is mapped onto segment `segment` of `before` by
+/// the nearest point along that segment's chain, which gives `position`; the directions of both
 /// strands are measured at the crossing in `after` (see `object_parameter_options`); `length`
 /// is the new terminal segment's arc length over the rope's length in `after`.
 ///

@@ -1,5 +1,5 @@
 /// @file
-/// A knot-tying plan (thesis §2, §3.3, §4.2; SPEC §8): the states of a demonstration, the
+/// A knot-tying plan (thesis §2, §3.3, §4.2; docs/planning.md): the states of a demonstration, the
 /// movement primitive(s) of every step with the Cross moves' object-level parameters, and the
 /// knot of the final state's over-closure.
 #pragma once
@@ -37,10 +37,10 @@ struct plan_state {
 /// One step of a plan, from `states[i]` to `states[i+1]`.
 ///
 /// `moves` holds every movement primitive that explains the transition, in `identify`'s
-/// canonical order (SPEC §4: `Cs s=1` and `R1 s=1` describe the same step, and on a rope with
-/// no crossing so does `Ce s=1`). `cross` holds the object-level parameters when the step is a
-/// (forward) Cross move; its `terminal` and `segment` name which of the listed Cross moves the
-/// robot executes (`cross_move()`).
+/// canonical order (docs/topology.md#identification-contract: `Cs s=1` and `R1 s=1` describe the
+/// same step, and on a rope with no crossing so does `Ce s=1`). `cross` holds the object-level
+/// parameters when the step is a (forward) Cross move; its `terminal` and `segment` name which of
+/// the listed Cross moves the robot executes (`cross_move()`).
 struct plan_step {
   std::vector<identified_move> moves;
   std::optional<cross_parameters> cross;
@@ -63,11 +63,11 @@ struct plan_step {
   }
 };
 
-/// The knot a person gets by lifting the rope's ends and joining them (the over-closure, SPEC
-/// §5): its Jones polynomial V(t), Conway-normalised Alexander polynomial Δ(t) and determinant
-/// |Δ(−1)|, and — when the shipped table determines it — its name with its chirality relative
-/// to KnotInfo's diagram (`mirror`: false = the table's knot, true = its mirror image, nullopt =
-/// these invariants cannot tell, as for the amphichiral 4_1).
+/// The knot a person gets by lifting the rope's ends and joining them (the over-closure,
+/// docs/invariants.md#closures): its Jones polynomial V(t), Conway-normalised Alexander polynomial
+/// Δ(t) and determinant |Δ(−1)|, and — when the shipped table determines it — its name with its
+/// chirality relative to KnotInfo's diagram (`mirror`: false = the table's knot, true = its mirror
+/// image, nullopt = these invariants cannot tell, as for the amphichiral 4_1).
 struct knot_summary {
   laurent jones;
   laurent alexander;
@@ -124,9 +124,10 @@ struct planning_result {
   [[nodiscard]] bool ok() const noexcept { return !unexplained.has_value(); }
 };
 
-/// True if `x` explains the transition `before → after` as `identify` means it (SPEC §4):
-/// apply(before, m) == after, or apply(after, m) == before for an inverse move, with `after`
-/// traced from its other end for a reversed one. Complexity: O(n).
+/// True if `x` explains the transition `before → after` as `identify` means it
+/// (docs/topology.md#identification-contract): apply(before, m) == after, or apply(after, m) ==
+/// before for an inverse move, with `after` traced from its other end for a reversed one.
+/// Complexity: O(n).
 [[nodiscard]] inline bool explains(const identified_move& x, const pdata& before,
                                    const pdata& after) {
   const pdata a = x.reversed ? after.reversed() : after;

@@ -1,7 +1,7 @@
 /// @file
-/// Planning from a demonstration (thesis §2, §3.3, §4.2; SPEC §8): a sequence of frames (or of
-/// K-data) → P-data → identified movement primitives → a plan with the Cross moves' object-level
-/// parameters.
+/// Planning from a demonstration (thesis §2, §3.3, §4.2; docs/planning.md): a sequence of frames
+/// (or of K-data) → P-data → identified movement primitives → a plan with the Cross moves'
+/// object-level parameters.
 #pragma once
 
 #include <Eigen/Core>
@@ -77,7 +77,7 @@ inline std::optional<std::pair<rope_terminal, int>> choose_cross(
 
 }  // namespace detail
 
-/// Plans from a demonstration given as K-data, one per frame (SPEC §8):
+/// Plans from a demonstration given as K-data, one per frame (docs/planning.md):
 /// - each K-data is oriented to follow the start terminal from frame to frame (the first as
 ///   given; then whichever assignment of its ends puts one of them nearest to where an end
 ///   was — see `detail::track_orientation`) and converted to P-data;
@@ -149,9 +149,10 @@ inline std::optional<std::pair<rope_terminal, int>> choose_cross(
   return out;
 }
 
-/// Plans from a demonstration given as frames (RGB + height, SPEC §2): every frame goes through
-/// the vision pipeline (`extract_kdata`), its start terminal the rope end nearest the previous
-/// frame's start terminal (the first frame's: `options.vision.start`), then `plan_from_kdata`.
+/// Plans from a demonstration given as frames (RGB + height, docs/vision-data.md#frames): every
+/// frame goes through the vision pipeline (`extract_kdata`), its start terminal the rope end
+/// nearest the previous frame's start terminal (the first frame's: `options.vision.start`), then
+/// `plan_from_kdata`.
 /// @throws invalid_image prefixed with "frame N: " when the vision cannot read frame N (no
 /// rope, two ropes, a junction that is not a crossing …), or as `plan_from_kdata`.
 [[nodiscard]] inline planning_result plan_from_frames(std::span<const frame_view> frames,

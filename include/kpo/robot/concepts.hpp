@@ -1,6 +1,6 @@
 /// @file
-/// The kinematics policy (SPEC §1, §9): the concepts an arm model satisfies so that the
-/// manipulation layer can drive any arm, not only the PA10-7C.
+/// The kinematics policy (docs/concepts/kinematics.md, docs/kinematics.md): the concepts an arm
+/// model satisfies so that the manipulation layer can drive any arm, not only the PA10-7C.
 #pragma once
 
 #include <Eigen/Core>
@@ -40,7 +40,7 @@ concept ForwardKinematics = requires(const K& k, const typename K::joint_vector&
 /// seed says which of several solutions is wanted (the nearest, or the one continuing the
 /// seed's configuration — each model documents its policy). Unreachable poses are a status,
 /// malformed input (NaN, wrong joint count) throws `kpo::invalid_kinematics`.
-/// Models: `pa10` (closed form, SPEC §9), `dls_kinematics<K>` (any `ForwardKinematics`).
+/// Models: `pa10` (closed form, docs/kinematics.md), `dls_kinematics<K>` (any `ForwardKinematics`).
 template <class K>
 concept Kinematics = ForwardKinematics<K> &&
     requires(const K& k, const Eigen::Isometry3d& pose, const typename K::joint_vector& seed) {

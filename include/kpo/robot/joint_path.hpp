@@ -46,8 +46,9 @@ struct joint_path_options {
   /// A larger change of any joint between two samples counts as a discontinuity (a branch or
   /// representative jump, or a pass too close to a singularity) and rejects the candidate.
   double max_joint_step = 5.0 * std::numbers::pi / 180.0;
-  /// The hand grips the rope alike at θ and θ + π (SPEC §9): the planner may turn the hand by
-  /// π about its approach axis for the whole path if that keeps it within the limits.
+  /// The hand grips the rope alike at θ and θ + π (docs/kinematics.md#solution-choice): the planner
+  /// may turn the hand by π about its approach axis for the whole path if that keeps it within the
+  /// limits.
   bool symmetric_yaw = true;
   double speed_scale = 1.0;      ///< fraction of the joints' maximum speeds used, in (0, 1]
   double min_sample_time = 0.0;  ///< lower bound of the time between samples [s]

@@ -1,7 +1,8 @@
 /// @file
-/// The Mitsubishi PA10-7C arm (SPEC §9): its DH model with the SPEC's parameters by default, a
-/// second parameter set for the geometry of common simulator models, and the default
-/// kinematics policy of kpo (closed-form S-R-S inverse kinematics).
+/// The Mitsubishi PA10-7C arm (docs/kinematics.md#pa10-parameters): its DH model with the
+/// parameters (docs/kinematics.md#pa10-parameters) by default, a second parameter set for the
+/// geometry of common simulator models, and the default kinematics policy of kpo (closed-form S-R-S
+/// inverse kinematics).
 #pragma once
 
 #include <Eigen/Core>
@@ -18,10 +19,10 @@ namespace kpo {
 
 /// Parameters of a PA10-7C model. Lengths in metres, angles in radians, speeds in rad/s.
 ///
-/// The DH table is SPEC §9's: `A_i = Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i)` with
-/// d = (shoulder_height, 0, upper_arm, 0, forearm, 0, wrist), a = 0,
-/// α = (−90, 90, −90, 90, −90, 90, 0)°. `sign` and `offset` map the controller's joint values
-/// onto the DH angles (θ_i = sign_i·q_i + offset_i) so that the model can match a controller
+/// The DH table is that of docs/kinematics.md#pa10-parameters: `A_i =
+/// Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i)` with d = (shoulder_height, 0, upper_arm, 0, forearm, 0, wrist),
+/// a = 0, α = (−90, 90, −90, 90, −90, 90, 0)°. `sign` and `offset` map the controller's joint
+/// values onto the DH angles (θ_i = sign_i·q_i + offset_i) so that the model can match a controller
 /// whose zero or direction differs; limits and speeds are in controller values.
 struct pa10_parameters {
   double shoulder_height = 0.317;  ///< d1: base to shoulder [m]
@@ -37,8 +38,9 @@ struct pa10_parameters {
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();  ///< robot base in the reference frame
   Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();  ///< tool (hand) frame in the flange
 
-  /// SPEC §9: d = (0.317, 0, 0.450, 0, 0.480, 0, 0.070) m, limits
-  /// ±(177, 91, 174, 137, 255, 165, 255)°, speeds (1, 1, 2, 2, 2π, 2π, 2π) rad/s.
+  /// The PA10-7C parameter table (docs/kinematics.md#pa10-parameters): d = (0.317, 0, 0.450, 0,
+  /// 0.480, 0, 0.070) m, limits ±(177, 91, 174, 137, 255, 165, 255)°, speeds (1, 1, 2, 2, 2π, 2π,
+  /// 2π) rad/s.
   [[nodiscard]] static pa10_parameters spec() { return {}; }
 
   /// The 0.315 / 0.45 / 0.50 / 0.08 m geometry found in common simulator model files of the

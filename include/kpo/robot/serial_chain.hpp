@@ -19,8 +19,8 @@ namespace kpo {
 
 /// Which Denavit–Hartenberg convention a table uses.
 ///  - `standard` (Denavit–Hartenberg 1955, Spong): joint i moves frame i−1 → i by
-///    `A_i = Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i)`; joint i turns about z_{i−1}. SPEC §9 gives the
-///    PA10-7C in this form.
+///    `A_i = Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i)`; joint i turns about z_{i−1}. The PA10-7C parameter
+///    table (docs/kinematics.md#pa10-parameters) gives the PA10-7C in this form.
 ///  - `modified` (Craig 1986): `A_i = Rx(α_{i−1})·Tx(a_{i−1})·Rz(θ_i)·Tz(d_i)`; joint i turns
 ///    about z_i. Row i of a modified table holds (a_{i−1}, α_{i−1}, d_i, θ-offset_i).
 enum class dh_convention : unsigned char { standard, modified };

@@ -54,7 +54,8 @@ enum class demo_step_kind : std::uint8_t {
   return "?";
 }
 
-/// Options of the demonstration generator. Lengths in metres (SPEC §2).
+/// Options of the demonstration generator. Lengths in metres
+/// (docs/conventions.md#frames-and-units).
 struct demonstration_options {
   /// The camera the states are seen with; with `width` × `height` it fixes the table area
   /// the rope must stay in (with a margin of a few rope radii).
@@ -160,10 +161,10 @@ class demonstration_builder {
   /// A Cross move of terminal `t` over (`direction = upper`) or under (`lower`) segment
   /// `segment` of the current state, crossing it at arc-length fraction `position` with the
   /// terminal heading `argument` degrees from the segment's direction, the tail past the
-  /// crossing `length` of the rope (SPEC §8). `pivot`: where the re-routed part of the
-  /// terminal segment starts, as a fraction of that segment from its inner end (drawn when not
-  /// given; it sets how much rope goes into the route, e.g. the size of a loop). False if no
-  /// route was found.
+  /// crossing `length` of the rope (docs/planning.md#object-level-parameters). `pivot`: where the
+  /// re-routed part of the terminal segment starts, as a fraction of that segment from its inner
+  /// end (drawn when not given; it sets how much rope goes into the route, e.g. the size of a
+  /// loop). False if no route was found.
   /// @throws invalid_input if `segment` is not in 1..n+1 or a parameter is out of range.
   bool cross(rope_terminal t, int segment, double position, level direction, double argument,
              double length, std::optional<double> pivot = std::nullopt) {
@@ -460,8 +461,8 @@ class demonstration_builder {
   return c;
 }
 
-/// Renders every state of a demonstration (RGB + height frames, SPEC §2) with `renderer`;
-/// frame i's sensor noise is drawn from `seed + i`.
+/// Renders every state of a demonstration (RGB + height frames, docs/vision-data.md#frames) with
+/// `renderer`; frame i's sensor noise is drawn from `seed + i`.
 /// @throws invalid_input as `rope_renderer::render`.
 [[nodiscard]] inline std::vector<frame> render_demonstration(const demonstration& d,
                                                              const rope_renderer& renderer,

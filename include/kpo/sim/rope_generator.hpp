@@ -1,7 +1,7 @@
 /// @file
 /// Random rope layouts with exact ground truth: smooth 3-D centrelines on the table with a
 /// requested number of transversal crossings, the upper strand lifted over the lower one, and
-/// their K-data and P-data (SPEC §6) from the geometry.
+/// their K-data and P-data (docs/vision-data.md#kdata-to-pdata) from the geometry.
 #pragma once
 
 #include <Eigen/Core>
@@ -39,7 +39,8 @@ struct rope_crossing {
   Eigen::Vector2d point = Eigen::Vector2d::Zero();  ///< table position (m)
   double angle = 0;         ///< crossing angle in (0, π/2] (radians) between the strands
   bool first_upper = true;  ///< the earlier passage is the upper one
-  int sign = 1;             ///< SPEC §2 sign, from the two strands' tangents
+  /// the sign of docs/topology.md#crossing-sign, from the two strands' tangents
+  int sign = 1;
   friend bool operator==(const rope_crossing&, const rope_crossing&) = default;
 };
 
@@ -47,7 +48,8 @@ struct rope_crossing {
 struct generated_rope {
   rope_centreline centreline;
   std::vector<rope_crossing> crossings;  ///< by their earlier passage along the rope
-  kdata truth_kdata;  ///< K-data from the construction (SPEC §6), pixels by the camera
+  /// K-data from the construction (docs/vision-data.md#k-data), pixels by the camera
+  kdata truth_kdata;
   pdata truth_pdata;  ///< `kdata_to_pdata(truth_kdata)`
   friend bool operator==(const generated_rope&, const generated_rope&) = default;
 };

@@ -1,7 +1,8 @@
 /// @file
-/// A top-down renderer of a 3-D rope centreline under the camera model of SPEC §2: an RGB image
-/// (Lambert-shaded tube on a textured table) and a 16-bit height image, with sensor noise and
-/// missing-depth holes, plus the exact rope and hole masks.
+/// A top-down renderer of a 3-D rope centreline under the camera model
+/// (docs/vision-data.md#camera-file): an RGB image (Lambert-shaded tube on a textured table) and a
+/// 16-bit height image, with sensor noise and missing-depth holes, plus the exact rope and hole
+/// masks.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,6 +1,7 @@
 /// @file
 /// The Alexander polynomial (Conway-normalised) and the determinant of a classical knot
-/// diagram, exactly, from the Wirtinger presentation's Alexander matrix (SPEC §5, §10).
+/// diagram, exactly, from the Wirtinger presentation's Alexander matrix
+/// (docs/invariants.md#alexander).
 #pragma once
 
 #include <algorithm>
@@ -269,10 +270,10 @@ struct small_bigint {
 }  // namespace detail
 
 /// The Alexander polynomial Δ(t) of a classical knot diagram, Conway-normalised: Δ(t) =
-/// Δ(1/t) and Δ(1) = 1 (SPEC §10); the circle and every unknot diagram give 1. Computed
-/// exactly as the determinant of the Alexander matrix (Wirtinger presentation, Fox calculus),
-/// evaluated at M points modulo enough 31-bit primes to beat the Hadamard bound, interpolated
-/// and Chinese-remaindered. Complexity O(M⁴ · primes) with primes ≈ 2M/31 + 1.
+/// Δ(1/t) and Δ(1) = 1 (docs/invariants.md#alexander); the circle and every unknot diagram give 1.
+/// Computed exactly as the determinant of the Alexander matrix (Wirtinger presentation, Fox
+/// calculus), evaluated at M points modulo enough 31-bit primes to beat the Hadamard bound,
+/// interpolated and Chinese-remaindered. Complexity O(M⁴ · primes) with primes ≈ 2M/31 + 1.
 /// @throws invalid_input if the diagram is virtual; std::overflow_error if a coefficient does
 /// not fit int64.
 [[nodiscard]] inline laurent alexander(const closed_diagram& d) {

@@ -1,5 +1,6 @@
 /// @file
-/// The normalised Kauffman bracket by the 2^M state sum: the exact reference (SPEC §5).
+/// The normalised Kauffman bracket by the 2^M state sum: the exact reference
+/// (docs/invariants.md#jones).
 #pragma once
 
 #include <array>
@@ -119,7 +120,8 @@ struct crossing_ends {
 }
 
 /// The normalised bracket f(A) = (−A³)^(−w) ⟨D⟩ by the state sum: invariant under all
-/// Reidemeister moves, for classical and virtual diagrams alike (SPEC §5). O(2^M · M).
+/// Reidemeister moves, for classical and virtual diagrams alike (docs/invariants.md#jones). O(2^M ·
+/// M).
 /// @throws invalid_input if M > 40.
 [[nodiscard]] inline laurent normalised_bracket_state_sum(const closed_diagram& d) {
   return detail::writhe_factor(d.writhe()) * kauffman_bracket_state_sum(d);

@@ -1,6 +1,7 @@
 /// @file
 /// Closed knot diagrams: an oriented signed Gauss code read cyclically, PD-code import
-/// (KnotInfo's convention) and cutting a closed diagram open into a rope's P-data (SPEC §5).
+/// (KnotInfo's convention) and cutting a closed diagram open into a rope's P-data
+/// (docs/invariants.md#knot-names).
 #pragma once
 
 #include <algorithm>
@@ -23,8 +24,8 @@
 namespace kpo {
 
 /// A closed, oriented knot diagram with N = 2M passages 1..N met in this order along the
-/// knot, column p holding (σ(p), attr(p)) exactly as in a P-data (SPEC §3) — but read
-/// cyclically: arc a (1 ≤ a ≤ N) runs from passage a−1 to passage a, and arc 1 from passage N
+/// knot, column p holding (σ(p), attr(p)) exactly as in a P-data (docs/topology.md#p-data) — but
+/// read cyclically: arc a (1 ≤ a ≤ N) runs from passage a−1 to passage a, and arc 1 from passage N
 /// to passage 1. The diagram with no crossings is a circle (the unknot).
 ///
 /// A diagram need not be planar: a Gauss code that only embeds on a surface of higher genus
@@ -39,8 +40,8 @@ class closed_diagram {
   closed_diagram() = default;
 
   /// The cyclic reading of validated P-data rows: passage p of the rope is passage p of the
-  /// diagram and the two terminal segments become arc 1. This is the *virtual closure* of
-  /// SPEC §5 (join the ends with no new crossings). O(n).
+  /// diagram and the two terminal segments become arc 1. This is the *virtual closure*
+  /// (docs/invariants.md#closures; join the ends with no new crossings). O(n).
   [[nodiscard]] static closed_diagram join_ends(const pdata& rope) {
     closed_diagram d;
     d.code_ = rope;
@@ -176,7 +177,7 @@ class closed_diagram {
   [[nodiscard]] bool empty() const noexcept { return code_.empty(); }
   /// σ(p): the other passage of p's crossing. Precondition: 1 ≤ p ≤ N.
   [[nodiscard]] int sigma(int p) const noexcept { return code_.sigma(p); }
-  /// attr(p) in 1..4 (SPEC §3 codes). Precondition: 1 ≤ p ≤ N.
+  /// attr(p) in 1..4 (codes of docs/topology.md#p-data). Precondition: 1 ≤ p ≤ N.
   [[nodiscard]] int attr(int p) const noexcept { return code_.attr(p); }
   /// True if passage p is the over passage. Precondition: 1 ≤ p ≤ N.
   [[nodiscard]] bool is_upper(int p) const noexcept { return code_.is_upper(p); }
@@ -188,7 +189,7 @@ class closed_diagram {
   [[nodiscard]] const pdata& code() const noexcept { return code_; }
 
   /// True if the diagram is planar (a classical knot diagram): M+2 faces for M ≥ 1 in the
-  /// rotation system of SPEC §5. O(N).
+  /// rotation system (docs/invariants.md#planar-map). O(N).
   [[nodiscard]] bool is_classical() const {
     const auto fs = detail::trace_faces(code_.sigma_row(), code_.attr_row(), true);
     return detail::is_spherical(fs, crossings(), true);

@@ -1,5 +1,6 @@
 /// @file
-/// Closures of an open rope into a closed knot diagram: virtual, over, under (SPEC §5).
+/// Closures of an open rope into a closed knot diagram: virtual, over, under
+/// (docs/invariants.md#closures).
 #pragma once
 
 #include <cstddef>
@@ -15,7 +16,7 @@
 
 namespace kpo {
 
-/// How the two ends of a rope are joined (SPEC §5).
+/// How the two ends of a rope are joined (docs/invariants.md).
 enum class closure_kind {
   /// Join the ends with no new crossings; the result may be a virtual knot diagram.
   virtual_join,
@@ -44,8 +45,8 @@ enum class closure_kind {
   return closed_diagram::join_ends(rope);
 }
 
-/// The over (`kind` = over) or under closure of a realisable rope (SPEC §5): a closing arc
-/// runs from the end terminal's face to the start terminal's face through the fewest edges
+/// The over (`kind` = over) or under closure of a realisable rope (docs/invariants.md): a closing
+/// arc runs from the end terminal's face to the start terminal's face through the fewest edges
 /// (`planar_map::dual_route`) and passes over (under) every segment it crosses. Crossing a
 /// segment from the face on its left to the face on its right makes a `+` crossing for the
 /// over-closure and a `−` crossing for the under-closure. The knot type does not depend on

@@ -1,6 +1,7 @@
 /// @file
-/// Movement primitive identification (SPEC §4, thesis §3.3): which primitive turned one P-data
-/// into the next — the step that turns a demonstration into a knot-tying plan.
+/// Movement primitive identification (docs/topology.md#identification-contract, thesis §3.3): which
+/// primitive turned one P-data into the next — the step that turns a demonstration into a
+/// knot-tying plan.
 #pragma once
 
 #include <algorithm>
@@ -48,8 +49,8 @@ struct identify_options {
   bool either_end = false;
 };
 
-/// "reversed inverse R2 s=1 u=3 …": the move's text form (SPEC §4) prefixed by `reversed `
-/// and/or `inverse ` (SPEC §10).
+/// "reversed inverse R2 s=1 u=3 …": the move's text form (docs/topology.md#move-text-forms)
+/// prefixed by `reversed ` and/or `inverse ` (docs/topology.md#move-text-forms).
 [[nodiscard]] inline std::string to_string(const identified_move& x) {
   std::string out;
   if (x.reversed) out += "reversed ";
@@ -171,16 +172,18 @@ void identify_forward_reference(const pdata& b, const pdata& a, Out&& out) {
 
 }  // namespace detail
 
-/// Identifies the movement primitives that explain `before → after` (SPEC §4's contract):
-/// exactly the moves m with apply(before, m) == after, or — when `after` has fewer crossings —
-/// exactly the moves m with apply(after, m) == before, reported `inverse`. With
-/// `opt.either_end`, also the moves that match `after.reversed()`, reported `reversed` (see
-/// `identify_options`). R3 is its own inverse and is always reported forwards.
+/// Identifies the movement primitives that explain `before → after` (the contract in
+/// docs/topology.md#identification-contract): exactly the moves m with apply(before, m) == after,
+/// or — when `after` has fewer crossings — exactly the moves m with apply(after, m) == before,
+/// reported `inverse`. With `opt.either_end`, also the moves that match `after.reversed()`,
+/// reported `reversed` (see `identify_options`). R3 is its own inverse and is always reported
+/// forwards.
 ///
 /// Equal states give an empty result (no move is needed); so does a transition that no single
 /// primitive explains — compare `before == after` to tell them apart. `Cs s=1` and `R1 s=1`
-/// (and `Ce s=n+1`, `R1 s=n+1`) give the same state and are both reported (SPEC §11.5).
-/// Results are in `canonical_less` order, identical to `identify_reference`.
+/// (and `Ce s=n+1`, `R1 s=n+1`) give the same state and are both reported
+/// (docs/topology.md#corrections, item 5). Results are in `canonical_less` order, identical to
+/// `identify_reference`.
 ///
 /// Complexity: O(n + answers) time and O(n) scratch memory, in the worst case too (a rope of
 /// many identical curls has as many answers as curls; each costs O(1)). See

@@ -1,7 +1,7 @@
 /// @file
 /// All invariants of a rope's state at once: crossings, writhe, realisability, the virtual
 /// closure's normalised bracket and the over/under closures' Jones and Alexander polynomials,
-/// determinants and knot names (SPEC §5, §10 `kpo invariants`).
+/// determinants and knot names (docs/invariants.md, docs/cli.md `kpo invariants`).
 #pragma once
 
 #include <cstdint>
@@ -84,13 +84,13 @@ namespace detail {
   return detail::closure_invariants(d, "closed diagram");
 }
 
-/// Everything `kpo invariants` reports about a rope's state (SPEC §10).
+/// Everything `kpo invariants` reports about a rope's state (docs/invariants.md#command-line).
 struct rope_invariants {
   /// m, the rope's crossings.
   int crossings = 0;
   /// The writhe (sum of the crossing signs).
   int writhe = 0;
-  /// True if the P-data can be laid out on a table (SPEC §5: m+1 faces).
+  /// True if the P-data can be laid out on a table (docs/invariants.md#planar-map: m+1 faces).
   bool realisable = true;
   /// The virtual closure's normalised bracket f(A) = (−A³)^(−w)⟨D⟩ (always defined).
   laurent bracket_virtual;

@@ -1,6 +1,6 @@
 /// @file
 /// Production Kauffman bracket and Jones polynomial: a dynamic programme over the crossings
-/// whose cost grows with the diagram's width, not with 2^M (SPEC §5).
+/// whose cost grows with the diagram's width, not with 2^M (docs/invariants.md#jones).
 #pragma once
 
 #include <algorithm>
@@ -463,14 +463,15 @@ template <class C>
   return detail::divide_by_loop(lo, c);
 }
 
-/// The normalised bracket f(A) = (−A³)^(−w)⟨D⟩ (SPEC §5), any closure, production algorithm.
+/// The normalised bracket f(A) = (−A³)^(−w)⟨D⟩ (docs/invariants.md#jones), any closure, production
+/// algorithm.
 /// @throws as `kauffman_bracket`.
 [[nodiscard]] inline laurent normalised_bracket(const closed_diagram& d) {
   return detail::writhe_factor(d.writhe()) * kauffman_bracket(d);
 }
 
-/// The Jones polynomial V(t) = f(A = t^(−1/4)) of a classical diagram (SPEC §5; the
-/// right-handed trefoil gives t + t³ − t⁴), production algorithm.
+/// The Jones polynomial V(t) = f(A = t^(−1/4)) of a classical diagram (docs/invariants.md#jones;
+/// the right-handed trefoil gives t + t³ − t⁴), production algorithm.
 /// @throws invalid_input if the diagram is virtual; as `kauffman_bracket` otherwise.
 [[nodiscard]] inline laurent jones(const closed_diagram& d) {
   if (!d.is_classical()) detail::raise<invalid_input>("jones: the diagram is virtual (not planar)");

@@ -38,7 +38,7 @@ namespace detail {
 
 /// A Laurent polynomial Σ c_e x^e with `std::int64_t` coefficients and `int` exponents, the
 /// value type of the Kauffman bracket (in A), the Jones polynomial (in t) and the Alexander
-/// polynomial (in t) of SPEC §5.
+/// polynomial (in t) (docs/invariants.md).
 ///
 /// Stored densely from the lowest to the highest nonzero term, always trimmed, so `==` is
 /// equality of polynomials. A regular value type. Arithmetic is exact: a coefficient that

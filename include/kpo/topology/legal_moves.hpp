@@ -1,6 +1,7 @@
 /// @file
 /// Geometrically legal movement primitives: the moves whose result is still a rope on a table
-/// (SPEC §5: a move applied to a realisable state is legal iff the result is realisable).
+/// (docs/invariants.md#legal-moves: a move applied to a realisable state is legal iff the result is
+/// realisable).
 #pragma once
 
 #include <algorithm>
@@ -34,8 +35,8 @@ struct move_kinds {
 /// The sign a Cross move gets when the terminal leaves the face on the left of dart `d`
 /// (its own face) across d's segment, passing over (`terminal = upper`) or under. For the end
 /// terminal the rope runs in the direction of motion: crossing a segment from its left to its
-/// right over it makes a `+` crossing (SPEC §2, §5). The start terminal's rope runs against
-/// its motion, which flips the sign.
+/// right over it makes a `+` crossing (docs/topology.md#crossing-sign, docs/invariants.md). The
+/// start terminal's rope runs against its motion, which flips the sign.
 [[nodiscard]] constexpr int cross_move_sign(int d, level terminal, bool start) noexcept {
   const int side = planar_map::is_forward(d) ? 1 : -1;  // left→right of the segment
   return side * (terminal == level::upper ? 1 : -1) * (start ? -1 : 1);
@@ -51,7 +52,7 @@ struct move_kinds {
 
 /// Every geometrically legal move from the realisable state `p` of the requested kinds, in
 /// the canonical order of `move` (R1 < R2 < R3 < Cs < Ce, then by parameters), without
-/// duplicates. A move is legal iff its result is realisable (SPEC §5).
+/// duplicates. A move is legal iff its result is realisable (docs/invariants.md#legal-moves).
 ///
 /// Candidates come from the planar map, then each is confirmed by tracing the result's faces:
 /// R1 on every segment with both vertical orders and signs; R2 on segments s ≤ u that share a

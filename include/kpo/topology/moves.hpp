@@ -1,7 +1,7 @@
 /// @file
-/// The five movement primitives R1, R2, R3, Cs, Ce on P-data (SPEC §4, thesis §3.2–3.3): value
-/// types, forward `apply`, the thesis' inverse transition functions, R3 types A–H with the sign
-/// rule, and the text form `R1 s=3 first=upper sign=+`.
+/// The five movement primitives R1, R2, R3, Cs, Ce on P-data (docs/topology.md#moves, thesis
+/// §3.2–3.3): value types, forward `apply`, the thesis' inverse transition functions, R3 types A–H
+/// with the sign rule, and the text form `R1 s=3 first=upper sign=+`.
 #pragma once
 
 #include <array>
@@ -26,8 +26,9 @@ namespace kpo {
 /// R2: which of the two folded segments carries the upper passages of the two new crossings.
 enum class r2_top : std::uint8_t { s, u };
 
-/// R2: how the two new passages on segment s pair with the two on segment u (SPEC §4).
-/// `parallel`: σ(s) = u+2, σ(s+1) = u+3; `antiparallel`: σ(s) = u+3, σ(s+1) = u+2.
+/// R2: how the two new passages on segment s pair with the two on segment u
+/// (docs/topology.md#moves). `parallel`: σ(s) = u+2, σ(s+1) = u+3; `antiparallel`: σ(s) = u+3,
+/// σ(s+1) = u+2.
 enum class r2_pairing : std::uint8_t { parallel, antiparallel };
 
 /// Reidemeister move I on segment `s` (1 ≤ s ≤ n+1): a curl with new passages s, s+1; `first`
@@ -42,10 +43,10 @@ struct r1_move {
 };
 
 /// Reidemeister move II between segments s ≤ u (both in 1..n+1; s = u folds one segment over
-/// itself, SPEC §11.3): new passages s, s+1 on segment s and u+2, u+3 on segment u, paired as
-/// `pairing` says; `top` names the segment whose new passages are upper. The crossing at passage
-/// s has `sign`, the other crossing the opposite sign. Old p: p < s stays, s ≤ p < u becomes
-/// p+2, p ≥ u becomes p+4.
+/// itself, docs/topology.md#corrections, item 3): new passages s, s+1 on segment s and u+2, u+3 on
+/// segment u, paired as `pairing` says; `top` names the segment whose new passages are upper. The
+/// crossing at passage s has `sign`, the other crossing the opposite sign. Old p: p < s stays, s ≤
+/// p < u becomes p+2, p ≥ u becomes p+4.
 /// Text form `R2 s=S u=U top=s|u pairing=parallel|antiparallel sign=+|-`.
 struct r2_move {
   int s = 1;
@@ -71,7 +72,7 @@ struct r3_move {
 
 /// Cross move of the start terminal over (`terminal = upper`) or under (`lower`) segment s
 /// (1 ≤ s ≤ n+1): new passage 1 (the terminal's) paired with new passage s+1; old p < s becomes
-/// p+1, p ≥ s becomes p+2. `Cs s=1` gives the same state as `R1 s=1` (SPEC §4).
+/// p+1, p ≥ s becomes p+2. `Cs s=1` gives the same state as `R1 s=1` (docs/topology.md#moves).
 /// Text form `Cs s=S terminal=over|under sign=+|-`.
 struct cs_move {
   int s = 1;
@@ -83,7 +84,7 @@ struct cs_move {
 
 /// Cross move of the end terminal over (`terminal = upper`) or under (`lower`) segment s
 /// (1 ≤ s ≤ n+1): new passage n+2 (the terminal's) paired with new passage s; old p ≥ s
-/// becomes p+1. `Ce s=n+1` gives the same state as `R1 s=n+1` (SPEC §4).
+/// becomes p+1. `Ce s=n+1` gives the same state as `R1 s=n+1` (docs/topology.md#moves).
 /// Text form `Ce s=S terminal=over|under sign=+|-`.
 struct ce_move {
   int s = 1;
@@ -97,16 +98,17 @@ struct ce_move {
 /// declaration order — the canonical order of identification results.
 using move = std::variant<r1_move, r2_move, r3_move, cs_move, ce_move>;
 
-/// The thesis' eight R3 types (Fig. 3.8, SPEC §4), from (x_T, x_M, x_B): A=(1,1,1), B=(1,1,0),
-/// C=(1,0,1), D=(1,0,0), E=(0,1,1), F=(0,1,0), G=(0,0,1), H=(0,0,0), where x_T = 1 iff passage
-/// i−1 meets the middle strand, x_M = 1 iff j−1 meets the top strand, x_B = 1 iff k−1 meets the
-/// top strand.
+/// The thesis' eight R3 types (Fig. 3.8, docs/topology.md#r3), from (x_T, x_M, x_B): A=(1,1,1),
+/// B=(1,1,0), C=(1,0,1), D=(1,0,0), E=(0,1,1), F=(0,1,0), G=(0,0,1), H=(0,0,0), where x_T = 1 iff
+/// passage i−1 meets the middle strand, x_M = 1 iff j−1 meets the top strand, x_B = 1 iff k−1 meets
+/// the top strand.
 enum class r3_type : char { A = 'A', B, C, D, E, F, G, H };
 
 namespace detail {
 
-/// The six passages of an R3 triangle and what meets what (SPEC §4). `t_m` is the top strand's
-/// passage at its crossing with the middle strand, `m_t` the middle strand's passage there, etc.
+/// The six passages of an R3 triangle and what meets what (docs/topology.md#r3). `t_m` is the top
+/// strand's passage at its crossing with the middle strand, `m_t` the middle strand's passage
+/// there, etc.
 struct r3_triangle {
   int t_m, t_b, m_t, m_b, b_t, b_m;
   bool x_t, x_m, x_b;
@@ -115,7 +117,8 @@ struct r3_triangle {
     const int idx = (x_t ? 0 : 4) + (x_m ? 0 : 2) + (x_b ? 0 : 1);
     return static_cast<r3_type>('A' + idx);
   }
-  /// SPEC §4: sign(TM)·sign(TB) = +1 ⇔ x_M = x_B, and sign(TB)·sign(MB) = +1 ⇔ x_T = x_M.
+  /// The R3 rule (docs/topology.md#r3): sign(TM)·sign(TB) = +1 ⇔ x_M = x_B, and sign(TB)·sign(MB) =
+  /// +1 ⇔ x_T = x_M.
   [[nodiscard]] bool sign_rule_holds() const noexcept {
     return ((sign_tm * sign_tb > 0) == (x_m == x_b)) && ((sign_tb * sign_mb > 0) == (x_t == x_m));
   }
@@ -187,8 +190,8 @@ inline const char* terminal_text(level v) { return v == level::upper ? "over" : 
 
 }  // namespace detail
 
-/// The text form of SPEC §4, e.g. `R1 s=3 first=upper sign=+`, `R3 i=2 j=4 k=6`.
-/// Round-trips with `parse_move`.
+/// The text form (docs/topology.md#move-text-forms), e.g. `R1 s=3 first=upper sign=+`, `R3 i=2 j=4
+/// k=6`. Round-trips with `parse_move`.
 [[nodiscard]] inline std::string to_string(const move& m) {
   using detail::sign_text;
   struct visitor {
@@ -221,11 +224,11 @@ inline const char* terminal_text(level v) { return v == level::upper ? "over" : 
 /// Writes the text form of a move.
 inline std::ostream& operator<<(std::ostream& os, const move& m) { return os << to_string(m); }
 
-/// Parses the text form of SPEC §4: a kind (`R1`, `R2`, `R3`, `Cs`, `Ce`) followed by every one
-/// of its `key=value` parameters exactly once, in any order, separated by blanks.
-/// Values: integers for s, u, i, j, k; `upper|lower` (first), `over|under` (terminal), `s|u`
-/// (top), `parallel|antiparallel` (pairing), `+|-|+1|-1` (sign). Only the syntax is checked here;
-/// whether the move fits a state is checked by `apply`.
+/// Parses the text form (docs/topology.md#move-text-forms): a kind (`R1`, `R2`, `R3`, `Cs`, `Ce`)
+/// followed by every one of its `key=value` parameters exactly once, in any order, separated by
+/// blanks. Values: integers for s, u, i, j, k; `upper|lower` (first), `over|under` (terminal),
+/// `s|u` (top), `parallel|antiparallel` (pairing), `+|-|+1|-1` (sign). Only the syntax is checked
+/// here; whether the move fits a state is checked by `apply`.
 /// @throws invalid_move naming the offending token. Complexity: O(length).
 [[nodiscard]] inline move parse_move(std::string_view text) {
   const std::string whole = detail::printable(text);
@@ -306,8 +309,8 @@ inline std::ostream& operator<<(std::ostream& os, const move& m) { return os << 
 }
 
 /// The R3 type (A–H) of the triangle on segments (m.i, m.j, m.k) of `p`, or nullopt if those
-/// segments do not bound a triangle with top i, middle j, bottom k (SPEC §4). The sign rule is
-/// not checked here (see `r3_sign_rule_holds`). Complexity: O(1).
+/// segments do not bound a triangle with top i, middle j, bottom k (docs/topology.md#r3). The sign
+/// rule is not checked here (see `r3_sign_rule_holds`). Complexity: O(1).
 [[nodiscard]] inline std::optional<r3_type> r3_type_of(const pdata& p, const r3_move& m) {
   const auto t = detail::find_r3_triangle(p, m);
   if (!t) return std::nullopt;
@@ -315,8 +318,8 @@ inline std::ostream& operator<<(std::ostream& os, const move& m) { return os << 
 }
 
 /// True if (m.i, m.j, m.k) bound an R3 triangle in `p` whose crossing signs agree with its
-/// type (SPEC §4): only then do the three strands bound a face, so that the move is legal.
-/// Complexity: O(1).
+/// type (docs/topology.md#r3): only then do the three strands bound a face, so that the move is
+/// legal. Complexity: O(1).
 [[nodiscard]] inline bool r3_sign_rule_holds(const pdata& p, const r3_move& m) {
   const auto t = detail::find_r3_triangle(p, m);
   return t && t->sign_rule_holds();
@@ -438,9 +441,10 @@ inline std::optional<std::string> move_error(const pdata& p, const move& m) {
   return !detail::move_error(p, m).has_value();
 }
 
-/// Applies a movement primitive forwards, P_{t−1} → P_t, exactly as the table of SPEC §4 says.
-/// Call it qualified, `kpo::apply(p, m)`: `move` is a `std::variant`, so an unqualified
-/// `apply(p, m)` also finds `std::apply` by argument-dependent lookup and fails to compile.
+/// Applies a movement primitive forwards, P_{t−1} → P_t, exactly as the table
+/// (docs/topology.md#moves) says. Call it qualified, `kpo::apply(p, m)`: `move` is a
+/// `std::variant`, so an unqualified `apply(p, m)` also finds `std::apply` by argument-dependent
+/// lookup and fails to compile.
 /// @throws invalid_move naming the move and what does not fit (segment out of range, no R3
 /// triangle there, R3 sign rule broken, s > u, a sign other than ±1).
 /// Complexity: O(n).
@@ -506,9 +510,9 @@ inline void require_index(bool ok, const char* name, std::initializer_list<int> 
   return detail::delete_columns(after, cols);
 }
 
-/// R_II(P|i,j) (thesis §3.3.3, SPEC §11.3–11.4): undoes an R2 on segments i ≤ j — removes
-/// columns i, i+1, j+2, j+3 and renumbers order-preservingly (ids i+2..j+1 drop by 2, later ones
-/// by 4, σ values alike).
+/// R_II(P|i,j) (thesis §3.3.3, docs/topology.md#corrections, items 3 and 4): undoes an R2 on
+/// segments i ≤ j — removes columns i, i+1, j+2, j+3 and renumbers order-preservingly (ids i+2..j+1
+/// drop by 2, later ones by 4, σ values alike).
 /// @returns nullopt unless {σ(i), σ(i+1)} = {j+2, j+3} with passages i, i+1 at one vertical
 /// position and of opposite signs (|attr(i) − attr(i+1)| = 2).
 /// @throws invalid_move unless 1 ≤ i ≤ j and j+3 ≤ n. Complexity: O(n).
@@ -524,10 +528,10 @@ inline void require_index(bool ok, const char* name, std::initializer_list<int> 
   return detail::delete_columns(after, cols);
 }
 
-/// R_III(P|i,j,k) (thesis §3.3.4, SPEC §11.2): removes the six passages i−1, i, j−1, j, k−1, k of
-/// the R3 triangle on segments i (top), j (middle), k (bottom). An R3 happened between P_{t−1}
-/// and P_t iff both have a triangle there, of flipped types with the same crossing signs, the
-/// sign rule holds, and R_III(P_t|i,j,k) = R_III(P_{t−1}|i,j,k).
+/// R_III(P|i,j,k) (thesis §3.3.4, docs/topology.md#corrections, item 2): removes the six passages
+/// i−1, i, j−1, j, k−1, k of the R3 triangle on segments i (top), j (middle), k (bottom). An R3
+/// happened between P_{t−1} and P_t iff both have a triangle there, of flipped types with the same
+/// crossing signs, the sign rule holds, and R_III(P_t|i,j,k) = R_III(P_{t−1}|i,j,k).
 /// @returns nullopt if there is no triangle there (`r3_type_of` is nullopt).
 /// @throws invalid_move unless i, j, k are in 2..n. Complexity: O(n).
 [[nodiscard]] inline std::optional<pdata> transition_r3(const pdata& p, int i, int j, int k) {
@@ -540,8 +544,9 @@ inline void require_index(bool ok, const char* name, std::initializer_list<int> 
   return detail::delete_columns(p, cols);
 }
 
-/// C_s(P|i) (thesis §3.3.5, corrected as SPEC §11.1): undoes a Cross move of the start terminal
-/// over/under segment i — removes columns 1 and i+1; ids 2..i drop by 1, ids i+2..n by 2.
+/// C_s(P|i) (thesis §3.3.5, corrected as in docs/topology.md#corrections, item 1): undoes a Cross
+/// move of the start terminal over/under segment i — removes columns 1 and i+1; ids 2..i drop by 1,
+/// ids i+2..n by 2.
 /// @returns nullopt unless σ(1) = i+1.
 /// @throws invalid_move if i is not in 1..n−1. Complexity: O(n).
 [[nodiscard]] inline std::optional<pdata> transition_cs(const pdata& after, int i) {

@@ -1,5 +1,6 @@
 /// @file
-/// P-data: the topological state of an open rope, a signed Gauss code (SPEC §3, thesis §3.1).
+/// P-data: the topological state of an open rope, a signed Gauss code (docs/topology.md#p-data,
+/// thesis §3.1).
 #pragma once
 
 #include <algorithm>
@@ -28,7 +29,7 @@ enum class level : std::uint8_t { upper = 0, lower = 1 };
   return v == level::upper ? level::lower : level::upper;
 }
 
-/// Cross attribute of SPEC §3: 1 = upper/−, 2 = lower/−, 3 = upper/+, 4 = lower/+.
+/// Cross attribute (docs/topology.md#p-data): 1 = upper/−, 2 = lower/−, 3 = upper/+, 4 = lower/+.
 [[nodiscard]] constexpr int attr_code(level v, int sign) noexcept {
   return (sign > 0 ? 3 : 1) + (v == level::lower ? 1 : 0);
 }
@@ -48,10 +49,10 @@ inline constexpr int pdata_max_columns = 1 << 20;
 /// The P-data of a rope with m crossings: n = 2m passages numbered 1..n from the start
 /// terminal; column p holds (p, σ(p), attr(p)).
 ///
-/// Invariants (established once by `from_columns`/`parse`, SPEC §3): σ is a fixed-point-free
-/// involution of 1..n, exactly one passage of each crossing is upper, and both passages of a
-/// crossing carry the same sign. Segment s (1 ≤ s ≤ n+1) runs from passage s−1 to passage s;
-/// passage 0 is the start terminal, passage n+1 the end terminal.
+/// Invariants (established once by `from_columns`/`parse`, docs/topology.md#p-data): σ is a
+/// fixed-point-free involution of 1..n, exactly one passage of each crossing is upper, and both
+/// passages of a crossing carry the same sign. Segment s (1 ≤ s ≤ n+1) runs from passage s−1 to
+/// passage s; passage 0 is the start terminal, passage n+1 the end terminal.
 ///
 /// A regular value type: copyable, `==` compares states, `std::hash<pdata>` hashes them.
 class pdata {
@@ -213,7 +214,7 @@ class pdata {
   /// The attr row (`attr_row()[p-1]` = attr(p)).
   [[nodiscard]] const std::vector<std::uint8_t>& attr_row() const noexcept { return attr_; }
 
-  /// The same rope traced from the other end (SPEC §3): σ'(p) = n+1−σ(n+1−p),
+  /// The same rope traced from the other end (docs/topology.md#reversal): σ'(p) = n+1−σ(n+1−p),
   /// attr'(p) = attr(n+1−p). An involution. Complexity: O(n).
   [[nodiscard]] pdata reversed() const {
     const int n = size();

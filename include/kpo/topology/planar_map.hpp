@@ -1,5 +1,6 @@
 /// @file
-/// The planar map of a rope's P-data (SPEC §5): rotation system, darts, faces, realisability.
+/// The planar map of a rope's P-data (docs/invariants.md#planar-map): rotation system, darts,
+/// faces, realisability.
 #pragma once
 
 #include <algorithm>
@@ -14,7 +15,7 @@
 
 namespace kpo {
 
-/// The map that a P-data's rotation system draws on the sphere (SPEC §5).
+/// The map that a P-data's rotation system draws on the sphere (docs/invariants.md#planar-map).
 ///
 /// Vertices: the m crossings and the two terminals (degree 1). Edges: the segments 1..n+1.
 /// Every segment s has two *darts* (directed sides): `forward_dart(s)` along the rope's
@@ -141,7 +142,8 @@ class planar_map {
   detail::face_structure fs_;
 };
 
-/// True iff the P-data is realisable by a rope on a table (SPEC §5: m+1 faces). O(n).
+/// True iff the P-data is realisable by a rope on a table (docs/invariants.md#planar-map: m+1
+/// faces). O(n).
 [[nodiscard]] inline bool is_realisable(const pdata& p) {
   const auto fs = detail::trace_faces(p.sigma_row(), p.attr_row(), false);
   return detail::is_spherical(fs, p.crossings(), false);

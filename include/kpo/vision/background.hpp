@@ -1,6 +1,6 @@
 /// @file
-/// Stage 1 of the vision pipeline (SPEC §7, thesis §5.2.2 "background subtraction"): the rope
-/// mask of a frame — from a background frame, or from a colour/height model of the table when
+/// Stage 1 of the vision pipeline (docs/vision.md, thesis §5.2.2 "background subtraction"): the
+/// rope mask of a frame — from a background frame, or from a colour/height model of the table when
 /// no background is given — and its cleanup (small blobs removed, pinholes filled).
 #pragma once
 
@@ -221,7 +221,7 @@ inline image_u8 classify(const frame_view& f, const frame_view* background,
   return detail::classify(frame, nullptr, table, opt, used);
 }
 
-/// Cleanup thresholds, as multiples of the rope width w (SPEC §7: no fixed pixel counts).
+/// Cleanup thresholds, as multiples of the rope width w (docs/vision.md: no fixed pixel counts).
 struct cleanup_options {
   /// Foreground blobs (8-connected) smaller than this × w² are noise and are removed; larger
   /// ones are ropes.

@@ -1,6 +1,6 @@
 /// @file
-/// The top-down camera model of SPEC §2: pixel ↔ table mapping (orthographic by default, an
-/// optional pixel→table homography) and the height image's unit.
+/// The top-down camera model (docs/vision-data.md#camera-file): pixel ↔ table mapping (orthographic
+/// by default, an optional pixel→table homography) and the height image's unit.
 #pragma once
 
 #include <Eigen/Core>
@@ -26,8 +26,9 @@ inline constexpr double camera_max_height_scale = 1.0;
 /// The largest |coordinate| of the camera's origin on the table, in metres (1000 km).
 inline constexpr double camera_max_origin = 1e6;
 
-/// The camera model of SPEC §2. Table frame: x, y on the table, z up towards the camera, in
-/// metres. Pixel (u, v): u to the right, v down; integer (u, v) is the centre of pixel (u, v).
+/// The camera model (docs/vision-data.md#camera-file). Table frame: x, y on the table, z up towards
+/// the camera, in metres. Pixel (u, v): u to the right, v down; integer (u, v) is the centre of
+/// pixel (u, v).
 ///
 /// - Orthographic form (default): `x = origin_x + s·u`, `y = origin_y − s·v` with
 ///   s = `meters_per_pixel()`.
@@ -35,7 +36,7 @@ inline constexpr double camera_max_origin = 1e6;
 ///   (x, y, 1) ~ H·(u, v, 1)), `to_table`/`to_pixel` use H and its inverse; `meters_per_pixel()`
 ///   stays the nominal scale, and `scale_at()` gives the local one.
 /// - Height image: a sample value `v` means a height of `v · height_scale()` metres above the
-///   table; 0 means the table itself or no data (SPEC §2).
+///   table; 0 means the table itself or no data (docs/vision-data.md#camera-file).
 ///
 /// A regular value type; every constructor validates, so a `camera` is always usable.
 class camera {

@@ -1,5 +1,6 @@
 /// @file
-/// Policy concepts of the vision layer: `FrameLike` and `ImageSource` (STYLE §2).
+/// Policy concepts of the vision layer: `FrameLike` and `ImageSource`
+/// (docs/architecture.md#policies).
 #pragma once
 
 #include <concepts>
@@ -17,8 +18,8 @@ concept FrameLike = requires(const F& f) {
   { f.view() } -> std::convertible_to<frame_view>;
 };
 
-/// A source of frames, the vision layer's input policy (SPEC §1): a camera driver, a recorded
-/// demonstration, or the renderer of `kpo/sim/synthetic_source.hpp`.
+/// A source of frames, the vision layer's input policy (docs/concepts/image-source.md): a camera
+/// driver, a recorded demonstration, or the renderer of `kpo/sim/synthetic_source.hpp`.
 ///
 /// Requirements: a nested `frame_type` modelling `FrameLike`, and `s.next()` returning
 /// `std::optional<frame_type>`: the next frame, or `std::nullopt` once the source is exhausted.

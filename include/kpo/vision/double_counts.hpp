@@ -1,5 +1,5 @@
 /// @file
-/// Stage 6 of the vision pipeline (SPEC §7, thesis §5.2.2 "double count elimination"): keep
+/// Stage 6 of the vision pipeline (docs/vision.md, thesis §5.2.2 "double count elimination"): keep
 /// one of the two copies of every segment that stage 4 found from both of its ends.
 #pragma once
 

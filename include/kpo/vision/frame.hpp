@@ -1,6 +1,6 @@
 /// @file
 /// Frames: one RGB image and one 16-bit height image of the same size, as the vision pipeline
-/// takes them (SPEC §2, §7; thesis §5.2.1).
+/// takes them (docs/vision-data.md#frames, docs/vision.md; thesis §5.2.1).
 #pragma once
 
 #include <string>

@@ -1,6 +1,7 @@
 /// @file
-/// Stage 2 of the vision pipeline (SPEC §7, thesis §5.2.2): Hilditch thinning of a binary mask
-/// to a one-pixel wide, 8-connected skeleton — a fast border-list version and a plain reference.
+/// Stage 2 of the vision pipeline (docs/vision.md, thesis §5.2.2): Hilditch thinning of a binary
+/// mask to a one-pixel wide, 8-connected skeleton — a fast border-list version and a plain
+/// reference.
 #pragma once
 
 #include <algorithm>

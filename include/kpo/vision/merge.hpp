@@ -1,5 +1,5 @@
 /// @file
-/// Stage 7 of the vision pipeline (SPEC §7, thesis §5.2.2 "point merging"): merge the points
+/// Stage 7 of the vision pipeline (docs/vision.md, thesis §5.2.2 "point merging"): merge the points
 /// that are too close to be distinct — above all the two Y-junctions into which thinning splits
 /// the X of a crossing, joined by a short bridge.
 #pragma once

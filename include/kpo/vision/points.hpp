@@ -1,5 +1,5 @@
 /// @file
-/// Stage 3 of the vision pipeline (SPEC §7, thesis §5.2.2 "point extraction"): the ends and
+/// Stage 3 of the vision pipeline (docs/vision.md, thesis §5.2.2 "point extraction"): the ends and
 /// junctions of a skeleton, found by counting the branches around each skeleton pixel.
 #pragma once
 

@@ -1,6 +1,6 @@
 /// @file
 /// The measured rope width in pixels, from which every threshold of the vision pipeline is
-/// derived (SPEC §7: thresholds scale with the rope width, never fixed pixel counts).
+/// derived (docs/vision.md: thresholds scale with the rope width, never fixed pixel counts).
 #pragma once
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 /// @file
-/// Stage 4 of the vision pipeline (SPEC §7, thesis §5.2.2 "segment generation"): trace the
+/// Stage 4 of the vision pipeline (docs/vision.md, thesis §5.2.2 "segment generation"): trace the
 /// skeleton from every point along each of its branches to the next point.
 #pragma once
 

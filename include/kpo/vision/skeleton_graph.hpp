@@ -1,5 +1,5 @@
 /// @file
-/// The skeleton graph that stages 3–7 of the vision pipeline build and simplify (SPEC §7,
+/// The skeleton graph that stages 3–7 of the vision pipeline build and simplify (docs/vision.md,
 /// thesis §5.2.2): points (rope ends and junctions of the skeleton) and the skeleton segments
 /// between them.
 #pragma once

@@ -1,5 +1,5 @@
 /// @file
-/// Stage 5 of the vision pipeline (SPEC §7, thesis §5.2.2 "redundant segment elimination"):
+/// Stage 5 of the vision pipeline (docs/vision.md, thesis §5.2.2 "redundant segment elimination"):
 /// remove the segments too short to be real — spurs of the skeleton.
 #pragma once
 

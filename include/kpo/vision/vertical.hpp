@@ -1,5 +1,5 @@
 /// @file
-/// Stage 9 of the vision pipeline (SPEC §7, thesis §5.2.2 "vertical position extraction"):
+/// Stage 9 of the vision pipeline (docs/vision.md, thesis §5.2.2 "vertical position extraction"):
 /// which strand of each crossing is on top, from the height image.
 #pragma once
 
@@ -51,8 +51,8 @@ inline double median_in_place(std::vector<std::uint16_t>& v) {
 }  // namespace detail
 
 /// Stage 9: for every crossing, the strand that is higher just outside the overlap patch is the
-/// upper one (SPEC §7; a rope lies lifted where it passes over another). Along each of the two
-/// strands, on both sides of the crossing, the height image is read in small discs around the
+/// upper one (docs/vision.md; a rope lies lifted where it passes over another). Along each of the
+/// two strands, on both sides of the crossing, the height image is read in small discs around the
 /// chain points over a stretch starting just outside the overlap; zeros (no data) are ignored,
 /// samples close to another crossing too, and the median of the rest is the strand's height —
 /// robust to noise and to holes. Returns, for every passage p = 1..n, whether it is upper

@@ -42,7 +42,8 @@ struct layout_passage {
   return ps;
 }
 
-/// The crossing signs of `l`, by crossing index: sign((l_upper × l_lower) · e_z) (SPEC §2).
+/// The crossing signs of `l`, by crossing index: sign((l_upper × l_lower) · e_z)
+/// (docs/topology.md#crossing-sign).
 [[nodiscard]] inline std::vector<int> crossing_signs(const rope_layout& l, double h) {
   std::vector<int> s;
   for (const auto& c : l.crossings)
@@ -50,7 +51,7 @@ struct layout_passage {
   return s;
 }
 
-/// The exact P-data of a layout (SPEC §3).
+/// The exact P-data of a layout (docs/topology.md#p-data).
 [[nodiscard]] inline pdata layout_pdata(const rope_layout& l, double h) {
   const auto ps = passages_of(l);
   const auto signs = crossing_signs(l, h);
@@ -62,8 +63,8 @@ struct layout_passage {
   return pdata::from_columns(sigma, attr);
 }
 
-/// The exact K-data of a layout (SPEC §6), by `kdata_from_curve`: points at the tips and
-/// passages, segments with the layout's vertices between them and unit tangents (chords of
+/// The exact K-data of a layout (docs/vision-data.md#k-data), by `kdata_from_curve`: points at the
+/// tips and passages, segments with the layout's vertices between them and unit tangents (chords of
 /// half-width `h`) along the tracing direction. `to_pixel` maps a table position to its pixel
 /// position.
 template <class ToPixel>

@@ -1,6 +1,6 @@
 /// @file
 /// Order-preserving column deletion and insertion on P-data: the one primitive every movement
-/// primitive and every transition function of the thesis is derived from (SPEC §4).
+/// primitive and every transition function of the thesis is derived from (docs/topology.md#moves).
 #pragma once
 
 #include <algorithm>
@@ -66,8 +66,8 @@ inline void delete_columns_into(const pdata& p, std::span<const int> cols, std::
 
 /// Removes the columns `cols` from `p` and renumbers the remaining ids and σ values
 /// order-preservingly: the inverse of every movement primitive (the thesis' transition
-/// functions R_I, R_II, R_III, C_s, C_e, corrected as in SPEC §11.1 and §11.4).
-/// Precondition: `is_crossing_set(p, cols)` (asserted). Complexity: O(n·min(k, log k)).
+/// functions R_I, R_II, R_III, C_s, C_e, corrected as in docs/topology.md#corrections, items 1 and
+/// 4). Precondition: `is_crossing_set(p, cols)` (asserted). Complexity: O(n·min(k, log k)).
 [[nodiscard]] inline pdata delete_columns(const pdata& p, std::span<const int> cols) {
   KPO_ASSERT(is_crossing_set(p, cols), "deleted columns must be whole crossings");
   std::vector<int> sigma;
@@ -79,7 +79,7 @@ inline void delete_columns_into(const pdata& p, std::span<const int> cols, std::
 /// Inserts new columns into `p`: `cols` are their ids in the result (strictly increasing),
 /// `sigma[r]` the partner of `cols[r]` (also in the result numbering, one of `cols`) and
 /// `attr[r]` its cross attribute. Old passages keep their order and are renumbered around the
-/// new ones. The forward direction of R1, R2 and the Cross moves (SPEC §4).
+/// new ones. The forward direction of R1, R2 and the Cross moves (docs/topology.md#moves).
 /// Precondition: the new columns form valid crossings among themselves (asserted by the
 /// P-data invariant check in dev builds). Complexity: O(n·k).
 [[nodiscard]] inline pdata insert_columns(const pdata& p, std::span<const int> cols,

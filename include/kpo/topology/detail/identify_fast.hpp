@@ -1,6 +1,7 @@
 /// @file
 /// Linear-time identification of the forward movement primitives that turn one P-data into
-/// another (the production side of SPEC §4's identification contract).
+/// another (the production side of the identification contract in
+/// docs/topology.md#identification-contract).
 #pragma once
 
 #include <algorithm>

@@ -1,6 +1,6 @@
 /// @file
-/// Internal: the rotation system of SPEC §5 and face tracing, shared by open ropes (P-data)
-/// and closed knot diagrams.
+/// Internal: the rotation system (docs/invariants.md#planar-map) and face tracing, shared by open
+/// ropes (P-data) and closed knot diagrams.
 #pragma once
 
 #include <cstddef>
@@ -53,8 +53,8 @@ struct face_structure {
     const int l = sigma[static_cast<std::size_t>(u - 1)];
     const int u_out = 2 * out_edge(u), u_in = 2 * in_edge(u) + 1;
     const int l_out = 2 * out_edge(l), l_in = 2 * in_edge(l) + 1;
-    // Counter-clockwise order (SPEC §5): + : u_out, l_out, u_in, l_in; − : u_out, l_in, u_in,
-    // l_out.
+    // Counter-clockwise order (docs/invariants.md#planar-map): + : u_out, l_out, u_in, l_in; − :
+    // u_out, l_in, u_in, l_out.
     int ring[4] = {u_out, l_out, u_in, l_in};
     if (attr_sign(attr[static_cast<std::size_t>(u - 1)]) < 0) {
       ring[1] = l_in;
