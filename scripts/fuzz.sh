@@ -5,7 +5,8 @@
 # New interesting inputs go to build/fuzz/corpus/<name>/ (not the repository); a finding is
 # saved as build/fuzz/findings/<name>-crash-… and the script exits 1. Without clang and
 # libFuzzer it tries scripts/install-deps.sh --fuzz, and skips with a message if that fails.
-# KPO_FUZZ_JOBS sets the build's parallelism (default 1).
+# KPO_FUZZ_JOBS sets the build's parallelism (default 1); KPO_FUZZ_SEED fixes libFuzzer's seed
+# (default 0: a new one each run), so that CI's short run does the same work every time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
@@ -48,7 +49,7 @@ for n in "${names[@]}"; do
   mkdir -p "build/fuzz/corpus/$n"
   echo "== fuzzing $n for ${seconds}s"
   if ! ASAN_OPTIONS="${ASAN_OPTIONS:-abort_on_error=1}" \
-      "build/fuzz/tests/fuzz/kpo_fuzz_$n" -max_total_time="$seconds" -timeout=30 \
+      "build/fuzz/tests/fuzz/kpo_fuzz_$n" -max_total_time="$seconds" -seed="${KPO_FUZZ_SEED:-0}" -timeout=30 \
         -rss_limit_mb=2560 -max_len=8192 -print_final_stats=1 \
         -artifact_prefix="build/fuzz/findings/$n-" \
         "build/fuzz/corpus/$n" "tests/fuzz/corpus/$n" 2> "build/fuzz/$n.log"; then
