@@ -102,7 +102,7 @@ image_u8 half(const image_u8& f) {
 struct views {
   image_u8 top, side;
 };
-views workcell(const mujoco_world& w, double s) {
+views workcell_views(const mujoco_world& w, double s) {
   const int wt = static_cast<int>(1.6 / s), ht = static_cast<int>(1.0 / s);
   const int hs = static_cast<int>(1.55 / s);
   return {draw(w, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(),
@@ -121,7 +121,7 @@ TEST_CASE("mujoco pictures: the workcell drawings and camera frames of docs/simu
   w.advance(0.3);
   if (!dir) {
     // The drawing sees the rope lying on the table in the top view.
-    const views v = workcell(w, 0.02);
+    const views v = workcell_views(w, 0.02);
     bool rope = false;
     for (int y = 0; y < v.top.height(); ++y)
       for (int x = 0; x < v.top.width(); ++x)
@@ -136,7 +136,7 @@ TEST_CASE("mujoco pictures: the workcell drawings and camera frames of docs/simu
     write_png(out + "/sim_" + name + "_top.png", v.top.view());
     write_png(out + "/sim_" + name + "_side.png", v.side.view());
   };
-  save("workcell", workcell(w, 0.0025));
+  save("workcell", workcell_views(w, 0.0025));
   write_png(out + "/sim_frame_start.png", half(cam.render_now().image.rgb).view());
   // Over: mid-move and after.
   const arm_id a = arm_id::main, h = arm_id::helper;
@@ -145,7 +145,7 @@ TEST_CASE("mujoco pictures: the workcell drawings and camera frames of docs/simu
   const Eigen::Vector3d d(0.60, -0.20, g.z());
   run(w, a,
       line_path(w, a, {g + Eigen::Vector3d(0, 0, 0.10), Eigen::Vector3d(0.55, -0.05, 0.1)}, yaw));
-  save("over_mid", workcell(w, 0.0025));
+  save("over_mid", workcell_views(w, 0.0025));
   write_png(out + "/sim_frame_over_mid.png", half(cam.render_now().image.rgb).view());
   run(w, a, line_path(w, a, {d + Eigen::Vector3d(0, 0, 0.10), d}, yaw));
   w.gripper(a, gripper_action::open);
@@ -170,7 +170,7 @@ TEST_CASE("mujoco pictures: the workcell drawings and camera frames of docs/simu
       line_path(u, a,
                 {g2 + Eigen::Vector3d(0, 0, 0.006), Eigen::Vector3d(0.50, -0.07, g2.z() + 0.006)},
                 yaw2));
-  save("under_mid", workcell(u, 0.0025));
+  save("under_mid", workcell_views(u, 0.0025));
 #else
   WARN("no libpng: pictures not written");
 #endif

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "kpo/core/error.hpp"
-#include "kpo/sim/detail/random.hpp"
+#include "kpo/core/random.hpp"
 #include "kpo/sim/mujoco/world.hpp"
 #include "kpo/sim/rope_renderer.hpp"
 #include "kpo/vision/camera.hpp"
@@ -63,7 +63,7 @@ class mujoco_top_camera {
   /// counts it as a frame. The result is `last_render()`.
   const rendered_frame& render_now() {
     const std::uint64_t s =
-        detail::synth::splitmix64(cfg_.seed ^ (0x9e3779b97f4a7c15ull * (index_ + 1)));
+        splitmix64(cfg_.seed ^ (0x9e3779b97f4a7c15ull * (index_ + 1)));
     centreline_.points = world_->centreline();
     centreline_.tangents.clear();
     centreline_.radius = world_->config().rope.radius();
