@@ -4,10 +4,13 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <string>
 
 #include "kpo/core/error.hpp"
+#include "kpo/manipulation/workcell.hpp"
 #include "kpo/robot/pa10.hpp"
 
 namespace kpo {
@@ -57,9 +60,12 @@ struct mujoco_arm_config {
   pa10::joint_vector initial = pa10::joint_vector::Zero();
 };
 
-/// The world: table plane z = 0 (the table frame), the rope, the arms, solver settings.
+/// The world: table plane z = 0 (the table frame), the rope, the arms, solver settings. The
+/// defaults are those of `default_workcell()` (docs/manipulation.md): the same base poses, tool,
+/// work area and rope; `from(cell)` builds the world of any workcell.
 struct mujoco_world_config {
   mujoco_rope_config rope;
+  work_area area;  ///< where the rope lies (random ropes are laid out in it)
   mujoco_arm_config main = default_arm("main", Eigen::Vector3d(0, 0, 0), 0.0);
   mujoco_arm_config helper =
       default_arm("helper", Eigen::Vector3d(1.2, 0, 0), 3.14159265358979323846);
@@ -78,6 +84,33 @@ struct mujoco_world_config {
   /// within the finger length plus the rope radius along z.
   double lost_grasp_distance = 0.01;  ///< [m] weld error beyond which the grasp is lost
   double collision_depth = 0.001;     ///< [m] penetration that counts as a collision
+
+  /// The world of the workcell `cell`: the arms' kinematics (the PA10 parameters of their
+  /// models, whose base and tool are the cell's), starting at their `home` joints, named "main"
+  /// and "helper"; the cell's work area; its rope's length and diameter, with as many links as
+  /// keep the default link length (25 mm) and the default mass per length. Everything else
+  /// keeps its default.
+  [[nodiscard]] static mujoco_world_config from(const workcell& cell) {
+    mujoco_world_config c;
+    c.area = cell.area;
+    c.rope.length = cell.rope_length;
+    c.rope.diameter = 2 * cell.rope_radius;
+    const mujoco_rope_config def;
+    if (std::isfinite(cell.rope_length) && cell.rope_length > 0) {
+      c.rope.links =
+          std::max(3, static_cast<int>(std::lround(cell.rope_length / def.link_length())));
+      c.rope.mass = def.mass / def.length * cell.rope_length;
+    }
+    const auto arm = [](mujoco_arm_config& a, const workcell_arm<pa10>& w) {
+      a.kinematics = w.model.parameters();
+      a.kinematics.base = w.base;
+      a.kinematics.tool = w.tool;
+      if (w.home.size() == 7) a.initial = w.home;
+    };
+    arm(c.main, cell.main);
+    arm(c.helper, cell.helper);
+    return c;
+  }
 
   /// An arm of the default workcell: tool = Tz(0.10), base at `at` turned by `yaw` about z.
   [[nodiscard]] static mujoco_arm_config default_arm(const std::string& name,
@@ -135,6 +168,10 @@ inline void validate(const mujoco_world_config& c) {
     bad("contact_timeconst", "must be at least twice the time step");
   if (!(c.weld_timeconst >= 2 * c.timestep))
     bad("weld_timeconst", "must be at least twice the time step");
+  if (!(std::isfinite(c.area.x_min) && std::isfinite(c.area.x_max) && std::isfinite(c.area.y_min) &&
+        std::isfinite(c.area.y_max) && c.area.x_max - c.area.x_min > 2 * r.diameter &&
+        c.area.y_max - c.area.y_min > 2 * r.diameter))
+    bad("area", "the work area must be finite and wider than the rope");
   if (!(std::isfinite(c.table_friction) && c.table_friction >= 0))
     bad("table_friction", "must be >= 0");
   if (!pos(c.lost_grasp_distance)) bad("lost_grasp_distance", "must be positive");
@@ -153,8 +190,23 @@ inline void validate(const mujoco_world_config& c) {
     if (!a->initial.allFinite()) bad(w + ".initial", "joint values must be finite");
     (void)pa10_chain(a->kinematics);  // throws invalid_kinematics naming the joint
   }
-  if (c.main.name == c.helper.name || c.main.name.empty() || c.helper.name.empty())
-    bad("helper.name", "the arms need distinct non-empty names");
+  for (const mujoco_arm_config* a : {&c.main, &c.helper}) {
+    // The names prefix MJCF names ("<name>_link1", "grasp_<name>_0") and tell the arms' geoms
+    // apart by prefix: letters, digits and '-' only, so no name is another's prefix + '_'.
+    const std::string w = a == &c.main ? "main" : "helper";
+    const std::string& nm = a->name;
+    const bool safe = !nm.empty() && nm.size() <= 32 &&
+                      std::isalpha(static_cast<unsigned char>(nm[0])) &&
+                      std::all_of(nm.begin(), nm.end(), [](char ch) {
+                        return std::isalnum(static_cast<unsigned char>(ch)) || ch == '-';
+                      });
+    if (!safe)
+      bad(w + ".name", "'" + nm +
+                           "' is not a safe MJCF name (a letter, then up to 31 letters, digits "
+                           "or '-')");
+    if (nm == "rope") bad(w + ".name", "'rope' is the rope's name");
+  }
+  if (c.main.name == c.helper.name) bad("helper.name", "the arms need distinct names");
 }
 
 }  // namespace kpo

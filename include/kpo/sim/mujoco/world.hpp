@@ -25,15 +25,14 @@
 #include "kpo/geometry/centreline.hpp"
 #include "kpo/geometry/kdata.hpp"
 #include "kpo/geometry/kdata_to_pdata.hpp"
+#include "kpo/manipulation/workcell.hpp"
 #include "kpo/robot/backend.hpp"
 #include "kpo/robot/pa10.hpp"
 #include "kpo/sim/mujoco/config.hpp"
 #include "kpo/sim/mujoco/mjcf.hpp"
+#include "kpo/sim/mujoco/polyline.hpp"
 
 namespace kpo {
-
-/// Which arm of the workcell.
-enum class arm_id : int { main = 0, helper = 1 };
 
 /// The rope's integrity at one instant, or the worst over a run (docs/simulation.md).
 struct rope_integrity {
@@ -59,36 +58,6 @@ struct data_deleter {
   void operator()(mjData* d) const noexcept { mj_deleteData(d); }
 };
 
-// Closest distance between segments [p0, p1] and [q0, q1] (Ericson, Real-Time Collision
-// Detection, §5.1.9).
-inline double segment_distance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
-                               const Eigen::Vector3d& q0, const Eigen::Vector3d& q1) {
-  const Eigen::Vector3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
-  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
-  double s = 0, t = 0;
-  if (a <= 1e-30 && e <= 1e-30) return r.norm();
-  if (a <= 1e-30) {
-    t = std::clamp(f / e, 0.0, 1.0);
-  } else {
-    const double c = d1.dot(r);
-    if (e <= 1e-30) {
-      s = std::clamp(-c / a, 0.0, 1.0);
-    } else {
-      const double b = d1.dot(d2), den = a * e - b * b;
-      s = den > 1e-30 ? std::clamp((b * f - c * e) / den, 0.0, 1.0) : 0.0;
-      t = (b * s + f) / e;
-      if (t < 0) {
-        t = 0;
-        s = std::clamp(-c / a, 0.0, 1.0);
-      } else if (t > 1) {
-        t = 1;
-        s = std::clamp((b - c) / a, 0.0, 1.0);
-      }
-    }
-  }
-  return ((p0 + s * d1) - (q0 + t * d2)).norm();
-}
-
 // A frame whose x axis is `x` and whose y axis is horizontal (z as close to up as possible).
 inline Eigen::Matrix3d frame_along(const Eigen::Vector3d& x) {
   Eigen::Vector3d y = Eigen::Vector3d::UnitZ().cross(x);
@@ -99,22 +68,6 @@ inline Eigen::Matrix3d frame_along(const Eigen::Vector3d& x) {
   r.col(1) = y;
   r.col(2) = x.cross(y);
   return r;
-}
-
-// `n + 1` points at equal arc-length steps along the polyline `p`.
-inline std::vector<Eigen::Vector3d> resample(std::span<const Eigen::Vector3d> p, int n) {
-  std::vector<double> s(p.size(), 0.0);
-  for (std::size_t i = 1; i < p.size(); ++i) s[i] = s[i - 1] + (p[i] - p[i - 1]).norm();
-  std::vector<Eigen::Vector3d> out;
-  std::size_t j = 0;
-  for (int i = 0; i <= n; ++i) {
-    const double si = s.back() * i / n;
-    while (j + 2 < p.size() && s[j + 1] < si) ++j;
-    const double seg = s[j + 1] - s[j];
-    const double t = seg > 0 ? std::clamp((si - s[j]) / seg, 0.0, 1.0) : 0.0;
-    out.push_back(p[j] + t * (p[j + 1] - p[j]));
-  }
-  return out;
 }
 
 }  // namespace detail::mj
@@ -169,8 +122,9 @@ class mujoco_world {
     std::vector<Eigen::Vector3d> straight;
     const double l = cfg_.rope.length;
     const double z = cfg_.rope.radius();
-    straight.emplace_back(0.6 - l / 2, 0, z);
-    straight.emplace_back(0.6 + l / 2, 0, z);
+    const Eigen::Vector2d mid = cfg_.area.centre();
+    straight.emplace_back(mid.x() - l / 2, mid.y(), z);
+    straight.emplace_back(mid.x() + l / 2, mid.y(), z);
     place_rope(straight);
   }
 
@@ -312,7 +266,7 @@ class mujoco_world {
     const std::size_t n = p.size() - 1;
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = i + 2; j < n; ++j) {
-        const double g = detail::mj::segment_distance(p[i], p[i + 1], p[j], p[j + 1]) / rad;
+        const double g = segment_distance(p[i], p[i + 1], p[j], p[j + 1]) / rad;
         if (g < r.min_gap_radii) {
           r.min_gap_radii = g;
           r.gap_link_a = static_cast<int>(i);
