@@ -3,7 +3,9 @@
 # command to run when not root. Optional peers for the benchmarks: pass --bench; clang and
 # libFuzzer for scripts/fuzz.sh: --fuzz.
 set -euo pipefail
-pkgs=(cmake ninja-build g++ libeigen3-dev catch2 libpng-dev nlohmann-json3-dev ccache libmujoco-dev)
+# libqhull-dev: Debian's MuJoCo CMake package names /usr/include/libqhull_r as an include
+# directory of mujoco::mujoco without depending on the package that provides it.
+pkgs=(cmake ninja-build g++ libeigen3-dev catch2 libpng-dev nlohmann-json3-dev ccache libmujoco-dev libqhull-dev)
 if [[ "${1:-}" == "--bench" ]]; then
   pkgs+=(libbenchmark-dev libopencv-contrib-dev liborocos-kdl-dev regina-normal-dev)
 fi

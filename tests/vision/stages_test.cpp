@@ -191,7 +191,7 @@ TEST_CASE("start_and_end: the end nearest the given pixel starts", "[vision][reo
   CHECK(kpo::detail::start_and_end(g, {0, 2}, Vector2d(50, 0)) == std::array<int, 2>{0, 2});
 }
 
-TEST_CASE("the pipeline visitor sees every stage in order; stages_collector keeps them",
+TEST_CASE("the pipeline visitor sees every stage in order and stages_collector keeps them",
           "[vision][pipeline][example]") {
   const auto toy = kpo::test::draw_toy_rope(one_loop(), 5.0, 300, 200, {true});
   const auto f = kpo::test::toy_frame(toy);
