@@ -12,13 +12,7 @@ TEST_CASE("commands JSON: round trip of an under-crossing and the documented for
           "[manipulation][json]") {
   const kpo::test::rendered_state st = kpo::test::random_state(8, 1);
   const kpo::centreline_heights ch{st.rope.centreline.points};
-  kpo::cross_parameters c;
-  c.terminal = kpo::rope_terminal::end;
-  c.segment = 1;
-  c.position = 0.4;
-  c.length = 0.25;
-  c.argument = -70;
-  c.direction = kpo::level::lower;
+  const kpo::cross_parameters c = kpo::test::end_cross(0.4, 0.25, -70, kpo::level::lower);
   const kpo::robot_parameters r = kpo::robot_parameters_of(c, st.rope.truth_kdata, ch);
   const auto cmds = kpo::cross_commands(r, st.rope.truth_kdata, ch);
   const nlohmann::ordered_json j = kpo::commands_to_json(cmds);

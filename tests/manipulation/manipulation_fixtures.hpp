@@ -40,6 +40,19 @@ inline rendered_state random_state(std::uint64_t seed, int crossings) {
 }
 
 // Random Cross parameters valid on a rope with n passages.
+/// A Cross move of the end terminal across segment 1 (the segment every rope has).
+inline cross_parameters end_cross(double position, double length, double argument,
+                                  level direction = level::upper) {
+  cross_parameters c;
+  c.terminal = rope_terminal::end;
+  c.segment = 1;
+  c.position = position;
+  c.length = length;
+  c.argument = argument;
+  c.direction = direction;
+  return c;
+}
+
 inline cross_parameters random_cross(std::mt19937_64& rng, int n) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   cross_parameters c;

@@ -110,12 +110,7 @@ TEST_CASE("cross_commands: the sequences over and under", "[manipulation]") {
   const kpo::test::rendered_state st = kpo::test::random_state(8, 1);
   const kpo::kdata& k = st.rope.truth_kdata;
   const kpo::centreline_heights ch{st.rope.centreline.points};
-  kpo::cross_parameters c;
-  c.terminal = kpo::rope_terminal::end;
-  c.segment = 1;
-  c.position = 0.5;
-  c.length = 0.2;
-  c.argument = 90;
+  kpo::cross_parameters c = kpo::test::end_cross(0.5, 0.2, 90);
   const kpo::robot_parameters r = kpo::robot_parameters_of(c, k, ch);
   const auto over = kpo::cross_commands(r, k, ch);
   // grasp, lift, via…, C, D, release — all main
@@ -224,13 +219,7 @@ TEST_CASE("execute_motion on two archetype backends", "[manipulation]") {
   const kpo::workcell cell = kpo::default_workcell();
   const kpo::test::rendered_state st = kpo::test::random_state(8, 1);
   const kpo::centreline_heights ch{st.rope.centreline.points};
-  kpo::cross_parameters c;
-  c.terminal = kpo::rope_terminal::end;
-  c.segment = 1;
-  c.position = 0.5;
-  c.length = 0.2;
-  c.argument = 90;
-  c.direction = kpo::level::lower;
+  const kpo::cross_parameters c = kpo::test::end_cross(0.5, 0.2, 90, kpo::level::lower);
   const auto r = kpo::robot_parameters_of(c, st.rope.truth_kdata, ch);
   const kpo::step_motion m = kpo::plan_motion(
       cell, kpo::cross_commands(r, st.rope.truth_kdata, ch), cell.main.home, cell.helper.home);

@@ -111,12 +111,7 @@ TEST_CASE("robot-level parameters with the minimum-offset readings", "[manipulat
   const kpo::test::rendered_state st = kpo::test::random_state(5, 2);
   const kpo::kdata& k = st.rope.truth_kdata;
   const kpo::centreline_heights ch{st.rope.centreline.points};
-  kpo::cross_parameters c;
-  c.terminal = kpo::rope_terminal::end;
-  c.segment = 1;
-  c.position = 0.5;
-  c.length = 0.3;
-  c.argument = 60;
+  const kpo::cross_parameters c = kpo::test::end_cross(0.5, 0.3, 60);
   const double L = kpo::rope_length(k);
   const double seg = kpo::segment_length(kpo::segment(k, kpo::passage_count(k) + 1));
   const kpo::robot_parameters r = kpo::robot_parameters_of(
