@@ -7,7 +7,10 @@ project(kpo VERSION 0.1.0 LANGUAGES CXX
 if(PROJECT_IS_TOP_LEVEL AND NOT DEFINED CMAKE_CXX_COMPILER_LAUNCHER)
   find_program(KPO_CCACHE ccache)
   if(KPO_CCACHE)
-    set(CMAKE_CXX_COMPILER_LAUNCHER ${KPO_CCACHE})
+    # base_dir = this source tree: ccache hashes paths inside it relative to the build directory,
+    # so two clones at different places (a CI checkout, a worktree) share cache entries.
+    set(CMAKE_CXX_COMPILER_LAUNCHER
+        ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} ${KPO_CCACHE})
   endif()
 endif()
 

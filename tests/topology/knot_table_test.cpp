@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "data_paths.hpp"
 #include "kpo/topology/alexander.hpp"
 #include "kpo/topology/invariants.hpp"
 
@@ -76,7 +77,7 @@ bool check_row(const knotinfo_row& row, int cuts) {
 
 TEST_CASE("KnotInfo subset (committed): pipeline reproduces the table",
           "[topology][knot_table][example]") {
-  const auto rows = read_knotinfo_csv(KPO_TEST_DATA_DIR "/knotinfo_subset.csv");
+  const auto rows = read_knotinfo_csv(kpo_test::test_data_dir() + "/knotinfo_subset.csv");
   REQUIRE(rows.size() == 25);
   for (const auto& row : rows) {
     CHECK(check_row(row, 3));
@@ -95,7 +96,7 @@ TEST_CASE("KnotInfo subset (committed): pipeline reproduces the table",
 
 TEST_CASE("KnotInfo full table (optional): all 249 knots match",
           "[topology][knot_table][example]") {
-  const std::string path = KPO_SHARED_DATA_DIR "/knotinfo/knots.csv";
+  const std::string path = kpo_test::shared_data_dir() + "/knotinfo/knots.csv";
   if (!std::ifstream(path)) {
     WARN("skipped: " << path << " not found");
     return;

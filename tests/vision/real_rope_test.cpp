@@ -1,4 +1,4 @@
-// Optional: the real photographs' ground-truth masks of KPO_SHARED_DATA_DIR/real-rope (mBEST
+// Optional: the real photographs' ground-truth masks of the shared data folder's real-rope/ (mBEST
 // data set, Choi et al., RA-L 2023, GPL-3.0; read in place, not redistributed). The crossing
 // count of every single-rope mask must equal the count in that folder's README (made by eye);
 // the two-rope masks must be rejected. No height data: stages 1 (cleanup) to 8 only.
@@ -8,12 +8,13 @@
 #include <utility>
 #include <vector>
 
+#include "data_paths.hpp"
 #include "kpo/io/png.hpp"
 #include "kpo/vision/pipeline.hpp"
 
 TEST_CASE("real rope masks: crossing counts as the data set's README says",
           "[vision][pipeline][real]") {
-  const std::filesystem::path dir = std::filesystem::path(KPO_SHARED_DATA_DIR) / "real-rope/mbest";
+  const std::filesystem::path dir = std::filesystem::path(kpo_test::shared_data_dir()) / "real-rope/mbest";
   if (!std::filesystem::exists(dir / "S1_img0_mask.png")) {
     WARN("skipped: " << dir.string() << " is absent");
     return;
