@@ -104,6 +104,14 @@ if(NOT KPO_SANITIZE)
   endif()
 endif()
 
+# The consumers build through the same compiler cache as kpo (base_dir: this source tree, which
+# holds their sources and the install prefix), so an unchanged consumer is not compiled again.
+set(_kpo_consumer_launcher)
+set(_kpo_consumer_env)
+if(KPO_CCACHE)
+  set(_kpo_consumer_launcher -DCMAKE_CXX_COMPILER_LAUNCHER=${KPO_CCACHE})
+  set(_kpo_consumer_env ENVIRONMENT CCACHE_BASEDIR=${PROJECT_SOURCE_DIR})
+endif()
 # Packaging: install into the build tree, then build a find_package consumer against it.
 add_test(NAME package.install
   COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR}
@@ -114,10 +122,10 @@ add_test(NAME package.find_package
           ${CMAKE_CURRENT_SOURCE_DIR}/package/core ${CMAKE_CURRENT_BINARY_DIR}/package-build
           --build-generator ${CMAKE_GENERATOR}
           --build-options -DCMAKE_PREFIX_PATH=${CMAKE_CURRENT_BINARY_DIR}/package-prefix
-                          -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+                          -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} ${_kpo_consumer_launcher}
           --test-command kpo_consumer)
 set_tests_properties(package.find_package PROPERTIES FIXTURES_REQUIRED kpo_installed
-                     LABELS package)
+                     LABELS package ${_kpo_consumer_env})
 # The components (kpo::png, kpo::json, kpo::mujoco when built) and a clear error for one that
 # cannot be had; tests/package/*/CMakeLists.txt say what each checks.
 if(TARGET kpo_png AND TARGET kpo_json)
@@ -132,11 +140,11 @@ if(TARGET kpo_png AND TARGET kpo_json)
             ${CMAKE_CURRENT_BINARY_DIR}/package-build-components
             --build-generator ${CMAKE_GENERATOR}
             --build-options -DCMAKE_PREFIX_PATH=${CMAKE_CURRENT_BINARY_DIR}/package-prefix
-                            -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+                            -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} ${_kpo_consumer_launcher}
                             -DKPO_EXPECT_MUJOCO=${_kpo_expect_mujoco}
             --test-command kpo_consumer_components)
   set_tests_properties(package.components PROPERTIES FIXTURES_REQUIRED kpo_installed
-                       LABELS package)
+                       LABELS package ${_kpo_consumer_env})
 endif()
 set(_kpo_cases "png|needs PNG, which was not found" "opencv|has no component 'opencv'")
 if(NOT TARGET kpo_mujoco)
