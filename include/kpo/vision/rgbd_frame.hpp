@@ -1,0 +1,494 @@
+/// @file
+/// The RGB-D front end (docs/vision.md#rgbd): a perspective colour + depth frame from a
+/// `pinhole_camera` → the fitted table plane → the top-down RGB + height `frame` of the
+/// existing pipeline, resampled on a table grid, with "no data" where the camera saw nothing.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "kpo/core/error.hpp"
+#include "kpo/geometry/kdata.hpp"
+#include "kpo/vision/camera.hpp"
+#include "kpo/vision/frame.hpp"
+#include "kpo/vision/image.hpp"
+#include "kpo/vision/pinhole_camera.hpp"
+#include "kpo/vision/plane_fit.hpp"
+
+namespace kpo {
+
+/// A non-owning RGB-D frame: the colour image (3 channels) and the depth image registered to
+/// it, either 16-bit (`depth_u16`) or 32-bit float (`depth_f32`) as the camera's
+/// `depth_format` says; the other view stays empty.
+struct rgbd_view {
+  view_u8 rgb;
+  image_view<const std::uint16_t> depth_u16;
+  image_view<const float> depth_f32;
+};
+
+/// Checks an RGB-D frame against its camera.
+/// @throws invalid_image naming the mismatch: sizes ("depth image is 320x240 but the camera is
+/// 640x480"), channels, or a depth image of the other type than the camera file declares.
+inline void validate_rgbd(const rgbd_view& f, const pinhole_camera& cam) {
+  const auto size = [](int w, int h) { return std::to_string(w) + "x" + std::to_string(h); };
+  const std::string cs = size(cam.width(), cam.height());
+  if (f.rgb.empty()) detail::raise<invalid_image>("RGB-D frame: the colour image is empty");
+  if (f.rgb.channels() != 3)
+    detail::raise<invalid_image>("RGB-D frame: the colour image has " +
+                                 std::to_string(f.rgb.channels()) + " channel(s), expected 3");
+  if (f.rgb.width() != cam.width() || f.rgb.height() != cam.height())
+    detail::raise<invalid_image>("RGB-D frame: the colour image is " +
+                                 size(f.rgb.width(), f.rgb.height()) + " but the camera is " + cs);
+  const bool want16 = cam.format() == depth_format::uint16;
+  if (want16 && f.depth_u16.empty())
+    detail::raise<invalid_image>(
+        f.depth_f32.empty()
+            ? std::string("RGB-D frame: the depth image is empty")
+            : std::string("RGB-D frame: the depth image is 32-bit float but the camera's depth "
+                          "format is uint16"));
+  if (!want16 && f.depth_f32.empty())
+    detail::raise<invalid_image>(
+        f.depth_u16.empty()
+            ? std::string("RGB-D frame: the depth image is empty")
+            : std::string("RGB-D frame: the depth image is 16-bit but the camera's depth "
+                          "format is float32 (metres)"));
+  const int dw = want16 ? f.depth_u16.width() : f.depth_f32.width();
+  const int dh = want16 ? f.depth_u16.height() : f.depth_f32.height();
+  const int dc = want16 ? f.depth_u16.channels() : f.depth_f32.channels();
+  if (dc != 1)
+    detail::raise<invalid_image>("RGB-D frame: the depth image has " + std::to_string(dc) +
+                                 " channels, expected 1");
+  if (dw != cam.width() || dh != cam.height())
+    detail::raise<invalid_image>("RGB-D frame: the depth image is " + size(dw, dh) +
+                                 " but the camera is " + cs);
+}
+
+/// The table grid the front end resamples onto: an orthographic top-down `camera` (scale,
+/// origin, height unit) and the grid's size in cells.
+struct table_grid {
+  camera cam;
+  int width = 0;
+  int height = 0;
+  friend bool operator==(const table_grid&, const table_grid&) = default;
+};
+
+/// Checks a grid. @throws invalid_image naming the bad size.
+inline void validate(const table_grid& g) {
+  if (g.width < 16 || g.height < 16)
+    detail::raise<invalid_image>("table grid: " + std::to_string(g.width) + "x" +
+                                 std::to_string(g.height) + " cells is too small (16x16 at least)");
+  detail::check_image_shape(g.width, g.height, "table grid");
+}
+
+/// A grid covering what the camera sees of its table (z = 0 of the camera file's frame): the
+/// bounding box of the image border's rays on the table (rays that meet it within 4× the
+/// camera's height), `meters_per_pixel` metres a cell (0: half the footprint of the centre
+/// pixel), coarsened if needed to stay within `max_cells`. Heights in 0.1 mm units.
+/// @throws invalid_image if no border ray meets the table.
+[[nodiscard]] inline table_grid default_table_grid(const pinhole_camera& cam,
+                                                   double meters_per_pixel = 0,
+                                                   std::int64_t max_cells = 4'000'000) {
+  const Eigen::Matrix3d r = cam.pose().linear();
+  const Eigen::Vector3d c = cam.pose().translation();
+  Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
+  const auto hit = [&](const Eigen::Vector2d& px, Eigen::Vector2d& out) {
+    const Eigen::Vector2d n = cam.undistort(px);
+    const Eigen::Vector3d d = r * Eigen::Vector3d(n.x(), n.y(), 1);
+    if (!(d.z() < 0)) return false;
+    const double s = -c.z() / d.z();
+    if (s * d.norm() > 4 * c.z()) return false;
+    out = (c + s * d).head<2>();
+    return true;
+  };
+  const int w = cam.width(), h = cam.height();
+  int hits = 0;
+  for (int i = 0; i <= 32; ++i) {
+    const double fu = (w - 1) * i / 32.0, fv = (h - 1) * i / 32.0;
+    for (const Eigen::Vector2d& px : {Eigen::Vector2d(fu, 0), Eigen::Vector2d(fu, h - 1),
+                                     Eigen::Vector2d(0, fv), Eigen::Vector2d(w - 1, fv)}) {
+      Eigen::Vector2d q;
+      if (!hit(px, q)) continue;
+      ++hits;
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    }
+  }
+  Eigen::Vector2d centre;
+  if (hits < 2 || !hit(Eigen::Vector2d(0.5 * (w - 1), 0.5 * (h - 1)), centre))
+    detail::raise<invalid_image>("table grid: the camera does not see its table (z = 0)");
+  double s = meters_per_pixel;
+  if (!(s > 0)) {
+    const Eigen::Vector2d n = cam.undistort(Eigen::Vector2d(0.5 * (w - 1), 0.5 * (h - 1)));
+    const double dist = (Eigen::Vector3d(centre.x(), centre.y(), 0) - c).norm() /
+                        Eigen::Vector3d(n.x(), n.y(), 1).norm();
+    s = 0.5 * dist / cam.intrinsics().fx;
+  }
+  const Eigen::Vector2d ext = hi - lo;
+  const double cells = (ext.x() / s + 1) * (ext.y() / s + 1);
+  if (cells > static_cast<double>(max_cells))
+    s *= std::sqrt(cells / static_cast<double>(max_cells));
+  table_grid g;
+  g.width = std::max(16, static_cast<int>(std::ceil(ext.x() / s)) + 1);
+  g.height = std::max(16, static_cast<int>(std::ceil(ext.y() / s)) + 1);
+  g.cam = camera(s, Eigen::Vector2d(lo.x(), hi.y()), 0.0001);
+  return g;
+}
+
+/// Parameters of `rgbd_to_frame`.
+struct rgbd_options {
+  plane_fit_options plane;  ///< the table plane fit
+  bool fit_plane = true;    ///< false: trust the camera file's table (z = 0), fit nothing
+  int plane_stride = 2;     ///< the fit uses every n-th pixel of every n-th row
+  /// Half-size of the depth smoothing window (0 = none): each depth is replaced by the mean of
+  /// the depths within `smoothing_sigmas` · σ(z) of it in a (2n+1)² window, which keeps edges.
+  int smoothing = 1;
+  double smoothing_sigmas = 2.5;
+  double footprint = 1.25;  ///< each pixel is splatted as its footprint scaled by this
+  /// The height (m) at which cells without data are looked up in the colour image (step 5);
+  /// negative = automatic: half the median height of the points above the table.
+  double fill_height = -1;
+  /// Optional: pixels (255) left out of the plane fit, e.g. a known rope mask. Empty: none.
+  view_u8 exclude;
+};
+
+/// The front end's result.
+struct rgbd_result {
+  kpo::frame top_down;   ///< on the grid: RGB + height (height 0 = table or no data)
+  image_u8 coverage;     ///< per grid cell: 255 = seen by the camera, 0 = no data
+  image_u8 inliers;      ///< per depth pixel: 255 plane inlier, 128 other depth, 0 no depth
+  table_plane plane;     ///< the fitted plane (nominal frame) and its residual
+  /// The camera's pose in the fitted table frame (that of the K-data).
+  Eigen::Isometry3d camera_in_table = Eigen::Isometry3d::Identity();
+  /// The colour no-data cells outside the image get: the median colour of the plane's inliers.
+  std::array<std::uint8_t, 3> table_rgb{0, 0, 0};
+  double fill_height = 0;  ///< the height used for the no-data cells' colour (m)
+};
+
+/// Scratch space of `rgbd_to_frame`, kept between frames (the ray map is rebuilt only when the
+/// camera changes).
+struct rgbd_workspace {
+  std::optional<pinhole_camera> for_camera;
+  pinhole_ray_map rays;
+  std::vector<float> depth, smooth;
+  std::vector<Eigen::Vector3d> points;
+  std::vector<double> point_depth;
+  std::vector<float> top;
+};
+
+namespace detail {
+inline float depth_metres(const rgbd_view& f, const pinhole_camera& cam, int u, int v) {
+  double z = 0;
+  if (cam.format() == depth_format::uint16)
+    z = cam.depth_of(f.depth_u16(u, v));
+  else
+    z = static_cast<double>(f.depth_f32(u, v));
+  if (!(z > 0 && z <= pinhole_max_depth)) return 0.0f;  // NaN, negative, absurd: no data
+  return static_cast<float>(z);
+}
+}  // namespace detail
+
+/// Turns one RGB-D frame into the top-down frame of the pipeline on `grid`.
+///
+/// 1. Depth → points in the camera file's table frame (p = pose · z·(x, y, 1), with (x, y) the
+///    pixel's undistorted ray).
+/// 2. The table plane (`fit_table_plane` on every `plane_stride`-th pixel outside `exclude`);
+///    the fitted plane becomes z = 0 of the output frame (`table_plane::nominal_to_fitted`).
+/// 3. Edge-keeping depth smoothing (`smoothing`).
+/// 4. Each pixel with depth is splatted onto the grid as its footprint at its own height: the
+///    four corner rays of the pixel meet the horizontal plane through its point; grid cells whose
+///    centres lie in that quadrilateral (scaled by `footprint`) take the pixel's colour and
+///    height unless a higher point is there already (the top surface wins, as in a top-down
+///    view). A footprint smaller than a cell lands in the cell under its point.
+/// 5. Cells nothing landed on are no data: height 0 (which stage 9 of the pipeline ignores),
+///    and the colour of the pixel that looks at the cell's point at `fill_height` (what stands
+///    in front of an occluded cell — so that a strand hidden under a crossing's upper strand
+///    stays joined to it in stage 1's mask — or the surface itself where only the depth was
+///    missing); cells outside the image get the table's median colour (`table_rgb`).
+///
+/// @throws invalid_image for a frame that does not fit its camera (`validate_rgbd`), a bad grid,
+/// or a frame without a table (`fit_table_plane`'s "no table: …").
+/// Complexity: O(pixels · footprint cells + grid cells).
+[[nodiscard]] inline rgbd_result rgbd_to_frame(const rgbd_view& f, const pinhole_camera& cam,
+                                               const table_grid& grid, const rgbd_options& o,
+                                               rgbd_workspace& ws) {
+  validate_rgbd(f, cam);
+  validate(grid);
+  if (!o.exclude.empty() &&
+      (o.exclude.width() != cam.width() || o.exclude.height() != cam.height() ||
+       o.exclude.channels() != 1))
+    detail::raise<invalid_image>("RGB-D frame: the exclusion mask is " +
+                                 std::to_string(o.exclude.width()) + "x" +
+                                 std::to_string(o.exclude.height()) + " but the camera is " +
+                                 std::to_string(cam.width()) + "x" + std::to_string(cam.height()));
+  if (o.smoothing < 0 || o.smoothing > 8 || o.plane_stride < 1 || o.plane_stride > 64 ||
+      !(o.footprint >= 0.5 && o.footprint <= 4))
+    detail::raise<invalid_input>("rgbd_options: smoothing, plane_stride or footprint out of range");
+  if (!ws.for_camera || !(*ws.for_camera == cam)) {
+    ws.rays = pinhole_ray_map(cam);
+    ws.for_camera = cam;
+  }
+  const int w = cam.width(), h = cam.height();
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  const auto at = [w](int u, int v) {
+    return static_cast<std::size_t>(v) * static_cast<std::size_t>(w) + static_cast<std::size_t>(u);
+  };
+  ws.depth.assign(n, 0.0f);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) ws.depth[at(u, v)] = detail::depth_metres(f, cam, u, v);
+  const Eigen::Matrix3d r0 = cam.pose().linear();
+  const Eigen::Vector3d t0 = cam.pose().translation();
+  const auto nominal_point = [&](int u, int v, double z) {
+    const Eigen::Vector2d q = ws.rays.at(u, v);
+    return Eigen::Vector3d(r0 * Eigen::Vector3d(q.x() * z, q.y() * z, z) + t0);
+  };
+
+  rgbd_result res;
+  // 2. the plane
+  ws.points.clear();
+  ws.point_depth.clear();
+  for (int v = 0; v < h; v += o.plane_stride)
+    for (int u = 0; u < w; u += o.plane_stride) {
+      const float z = ws.depth[at(u, v)];
+      if (z == 0.0f || (!o.exclude.empty() && o.exclude(u, v) != 0)) continue;
+      ws.points.push_back(nominal_point(u, v, z));
+      ws.point_depth.push_back(z);
+    }
+  if (o.fit_plane) {
+    res.plane = fit_table_plane(ws.points, ws.point_depth, o.plane);
+  } else {
+    res.plane.points = ws.points.size();
+    // The noise model from the residuals of z = 0 (for the smoothing and the inlier picture).
+    std::vector<double> ratio;
+    for (std::size_t i = 0; i < ws.points.size(); ++i)
+      ratio.push_back(std::abs(ws.points[i].z()) / (ws.point_depth[i] * ws.point_depth[i]));
+    res.plane.noise_a = 1.4826 * detail::median_of(ratio);
+  }
+  const Eigen::Isometry3d pose = res.plane.nominal_to_fitted * cam.pose();
+  res.camera_in_table = pose;
+  const Eigen::Matrix3f rf = pose.linear().cast<float>();
+  const Eigen::Vector3f cf = pose.translation().cast<float>();
+
+  // Inlier picture and the table's colour (median per channel of inlier pixels).
+  res.inliers = image_u8(w, h);
+  std::array<std::array<std::uint32_t, 256>, 3> hist{};
+  std::uint32_t inlier_count = 0;
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const float z = ws.depth[at(u, v)];
+      if (z == 0.0f) continue;
+      const Eigen::Vector3d p = nominal_point(u, v, z);
+      const bool in = std::abs(res.plane.height_of(p)) < res.plane.band(z, o.plane);
+      res.inliers(u, v) = in ? 255 : 128;
+      if (in) {
+        ++inlier_count;
+        for (int c = 0; c < 3; ++c) ++hist[static_cast<std::size_t>(c)][f.rgb(u, v, c)];
+      }
+    }
+  for (std::size_t c = 0; c < 3; ++c) {
+    std::uint32_t acc = 0;
+    for (std::size_t b = 0; b < 256; ++b) {
+      acc += hist[c][b];
+      if (2 * acc >= inlier_count) {
+        res.table_rgb[c] = static_cast<std::uint8_t>(b);
+        break;
+      }
+    }
+  }
+
+  // 3. edge-keeping smoothing
+  const float* depth = ws.depth.data();
+  if (o.smoothing > 0) {
+    ws.smooth.assign(n, 0.0f);
+    const int k = o.smoothing;
+    const double a = std::max(res.plane.noise_a, 1e-4);
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) {
+        const float z = ws.depth[at(u, v)];
+        if (z == 0.0f) continue;
+        const float tol = static_cast<float>(std::max(o.plane.min_threshold,
+                                                      o.smoothing_sigmas * a * z * z));
+        float sum = 0;
+        int cnt = 0;
+        for (int dv = std::max(0, v - k); dv <= std::min(h - 1, v + k); ++dv)
+          for (int du = std::max(0, u - k); du <= std::min(w - 1, u + k); ++du) {
+            const float q = ws.depth[at(du, dv)];
+            if (q != 0.0f && std::abs(q - z) < tol) sum += q, ++cnt;
+          }
+        ws.smooth[at(u, v)] = sum / static_cast<float>(cnt);
+      }
+    depth = ws.smooth.data();
+  }
+
+  // 4. splat
+  const int gw = grid.width, gh = grid.height;
+  const std::size_t gn = static_cast<std::size_t>(gw) * static_cast<std::size_t>(gh);
+  ws.top.assign(gn, -std::numeric_limits<float>::infinity());
+  res.top_down = kpo::frame::blank(gw, gh);
+  res.coverage = image_u8(gw, gh);
+  const float gs = static_cast<float>(grid.cam.meters_per_pixel());
+  const float gox = static_cast<float>(grid.cam.origin().x());
+  const float goy = static_cast<float>(grid.cam.origin().y());
+  const float half = 0.5f * static_cast<float>(o.footprint);
+  std::uint8_t* rgb = res.top_down.rgb.data();
+  std::uint16_t* hv = res.top_down.height.data();
+  std::uint8_t* cov = res.coverage.data();
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const float z = depth[at(u, v)];
+      if (z == 0.0f) continue;
+      const Eigen::Vector2d qc = ws.rays.at(u, v);
+      const Eigen::Vector3f dc = rf * Eigen::Vector3f(static_cast<float>(qc.x()),
+                                                      static_cast<float>(qc.y()), 1.0f);
+      const Eigen::Vector3f p = cf + z * dc;  // the point in the fitted table frame
+      const float hz = p.z();
+      if (!(hz < cf.z())) continue;  // at or above the camera: not a surface on the table
+      // The footprint: corner rays meet the plane z = hz.
+      std::array<Eigen::Vector2f, 4> q;
+      const int cu[4] = {u, u + 1, u + 1, u}, cv[4] = {v, v, v + 1, v + 1};
+      bool ok = true;
+      for (int i = 0; i < 4; ++i) {
+        const Eigen::Vector2d qq = ws.rays.corner_at(cu[i], cv[i]);
+        const Eigen::Vector3f d = rf * Eigen::Vector3f(static_cast<float>(qq.x()),
+                                                       static_cast<float>(qq.y()), 1.0f);
+        if (!(d.z() < 0)) {
+          ok = false;
+          break;
+        }
+        const float s = (hz - cf.z()) / d.z();
+        const Eigen::Vector2f c = cf.head<2>() + s * d.head<2>();
+        const Eigen::Vector2f e = p.head<2>() + 2 * half * (c - p.head<2>());
+        q[static_cast<std::size_t>(i)] = {(e.x() - gox) / gs, (goy - e.y()) / gs};
+      }
+      if (!ok) continue;
+      const Eigen::Vector2f pc((p.x() - gox) / gs, (goy - p.y()) / gs);
+      const std::uint8_t* col = &f.rgb(u, v, 0);
+      const auto hval = grid.cam.height_value(static_cast<double>(hz));
+      const auto put = [&](int x, int y) {
+        const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(gw) +
+                              static_cast<std::size_t>(x);
+        if (hz <= ws.top[i]) return;
+        ws.top[i] = hz;
+        rgb[3 * i] = col[0];
+        rgb[3 * i + 1] = col[1];
+        rgb[3 * i + 2] = col[2];
+        hv[i] = hval;
+        cov[i] = 255;
+      };
+      float x0 = q[0].x(), x1 = x0, y0 = q[0].y(), y1 = y0;
+      for (const auto& c : q) {
+        x0 = std::min(x0, c.x()), x1 = std::max(x1, c.x());
+        y0 = std::min(y0, c.y()), y1 = std::max(y1, c.y());
+      }
+      const int ix0 = std::max(0, static_cast<int>(std::ceil(x0)));
+      const int ix1 = std::min(gw - 1, static_cast<int>(std::floor(x1)));
+      const int iy0 = std::max(0, static_cast<int>(std::ceil(y0)));
+      const int iy1 = std::min(gh - 1, static_cast<int>(std::floor(y1)));
+      // Orientation of the quad, for the inside test.
+      const auto cross = [](const Eigen::Vector2f& a, const Eigen::Vector2f& b,
+                            const Eigen::Vector2f& c) {
+        return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+      };
+      const float orient = cross(q[0], q[1], q[2]) >= 0 ? 1.0f : -1.0f;
+      bool any = false;
+      for (int y = iy0; y <= iy1; ++y)
+        for (int x = ix0; x <= ix1; ++x) {
+          const Eigen::Vector2f c(static_cast<float>(x), static_cast<float>(y));
+          bool inside = true;
+          for (std::size_t i = 0; i < 4 && inside; ++i)
+            inside = orient * cross(q[i], q[(i + 1) % 4], c) >= 0;
+          if (!inside) continue;
+          any = true;
+          put(x, y);
+        }
+      if (!any) {
+        const int x = static_cast<int>(std::lround(pc.x())), y = static_cast<int>(std::lround(pc.y()));
+        if (x >= 0 && y >= 0 && x < gw && y < gh) put(x, y);
+      }
+    }
+  // 5. no data. The colour of a cell the camera did not see is that of the pixel looking at
+  // the cell's point at `fill_height` — what stands in front of it, if anything, or the table
+  // when the depth was merely missing; outside the image, the table's colour. Heights stay 0.
+  double fill_h = o.fill_height;
+  if (!(fill_h >= 0)) {  // automatic: half the median height of the points above the table
+    std::vector<double> hs;
+    for (std::size_t i = 0; i < ws.points.size(); ++i) {
+      const double hh = res.plane.height_of(ws.points[i]);
+      if (hh > res.plane.band(ws.point_depth[i], o.plane)) hs.push_back(hh);
+    }
+    fill_h = 0.5 * detail::median_of(hs);
+  }
+  res.fill_height = fill_h;
+  const Eigen::Isometry3d to_camera = pose.inverse();
+  for (int y = 0; y < gh; ++y)
+    for (int x = 0; x < gw; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(gw) +
+                            static_cast<std::size_t>(x);
+      if (cov[i] != 0) continue;
+      hv[i] = 0;
+      const Eigen::Vector2d t = grid.cam.to_table(Eigen::Vector2d(x, y));
+      const Eigen::Vector3d pc = to_camera * Eigen::Vector3d(t.x(), t.y(), fill_h);
+      const std::uint8_t* col = res.table_rgb.data();
+      if (pc.z() > 0) {
+        const Eigen::Vector2d px = cam.project(pc);
+        const long u = std::lround(px.x()), v = std::lround(px.y());
+        if (u >= 0 && v >= 0 && u < w && v < h) col = &f.rgb(static_cast<int>(u), static_cast<int>(v), 0);
+      }
+      rgb[3 * i] = col[0];
+      rgb[3 * i + 1] = col[1];
+      rgb[3 * i + 2] = col[2];
+    }
+  return res;
+}
+
+/// `rgbd_to_frame` with a fresh workspace.
+[[nodiscard]] inline rgbd_result rgbd_to_frame(const rgbd_view& f, const pinhole_camera& cam,
+                                               const table_grid& grid,
+                                               const rgbd_options& o = {}) {
+  rgbd_workspace ws;
+  return rgbd_to_frame(f, cam, grid, o, ws);
+}
+
+/// The 3-D positions (fitted table frame, metres) of K-data points read off a top-down frame:
+/// (x, y) of the point and z = the median height of the cells with data within `radius`
+/// metres of it — the top surface there (at a crossing, the upper strand's top; the lower
+/// strand's centre is about a rope diameter below it). nullopt where no cell has data.
+/// Complexity: O(points · radius²).
+[[nodiscard]] inline std::vector<std::optional<Eigen::Vector3d>> kdata_points_3d(
+    const kdata& k, const frame_view& top, const camera& grid, double radius) {
+  std::vector<std::optional<Eigen::Vector3d>> out;
+  out.reserve(k.points.size());
+  const double s = grid.meters_per_pixel();
+  const int rp = std::max(0, static_cast<int>(std::ceil(radius / s)));
+  std::vector<std::uint16_t> vals;
+  for (const kpoint& p : k.points) {
+    const Eigen::Vector2d px = grid.to_pixel(p.table);
+    const int cx = static_cast<int>(std::lround(px.x())), cy = static_cast<int>(std::lround(px.y()));
+    vals.clear();
+    for (int y = cy - rp; y <= cy + rp; ++y)
+      for (int x = cx - rp; x <= cx + rp; ++x) {
+        if (!top.height.contains(x, y)) continue;
+        if ((x - px.x()) * (x - px.x()) + (y - px.y()) * (y - px.y()) > rp * rp + 0.25) continue;
+        const std::uint16_t hv = top.height(x, y);
+        if (hv != 0) vals.push_back(hv);
+      }
+    if (vals.empty()) {
+      out.emplace_back(std::nullopt);
+      continue;
+    }
+    const auto mid = vals.begin() + static_cast<std::ptrdiff_t>(vals.size() / 2);
+    std::nth_element(vals.begin(), mid, vals.end());
+    out.emplace_back(Eigen::Vector3d(p.table.x(), p.table.y(), grid.height_of(*mid)));
+  }
+  return out;
+}
+
+}  // namespace kpo
