@@ -20,6 +20,9 @@
 #include <ctime>
 #include <iostream>
 #include <kpo/io/png.hpp>
+#include <kpo/io/rgbd_camera_json.hpp>
+#include <fstream>
+#include <cstring>
 #include <kpo/kpo.hpp>
 #include <kpo/sim/rgbd_renderer.hpp>
 #include <kpo/sim/rope_generator.hpp>
@@ -79,9 +82,49 @@ void write_pictures(const std::string& dir, const kpo::rgbd_rendered& f, const k
   kpo::write_png(dir + "/rgbd_top_down_height.png", hv.view());
 }
 
+// tests/data/rgbd/: a 320x240 frame of a rope with two crossings from a camera tilted 25°,
+// 0.6 m away, σ = 2 mm, 2 % missing depth, as 16-bit millimetres and as float metres, its
+// camera files (the grid included), a frame of the table alone, depth noise without a table,
+// and the truth.
+int write_test_data(const std::string& dir) {
+  kpo::pinhole_intrinsics k;
+  k.width = 320, k.height = 240, k.fx = 300, k.fy = 300, k.cx = 159.5, k.cy = 119.5, k.k1 = -0.05;
+  constexpr double deg = std::numbers::pi / 180;
+  const Eigen::Vector3d eye(0.6 * std::sin(25 * deg), 0, 0.6 * std::cos(25 * deg));
+  const auto pose = kpo::pinhole_camera::look_at(eye, Eigen::Vector3d::Zero());
+  const kpo::pinhole_camera cam(k, pose), cam_f(k, pose, kpo::depth_format::float32);
+  const kpo::table_grid grid =
+      kpo::rgbd_work_area(cam, Eigen::Vector2d::Zero(), 4.0 / 3.0, 0.4, 0.001);
+  kpo::rope_generator_config cfg;
+  cfg.crossings = 2;
+  cfg.rope_radius = 0.006;
+  const auto g = kpo::generate_rope(grid.cam, grid.width, grid.height, cfg, 5);
+  kpo::rgbd_render_config look;
+  look.depth_noise = 0.002;
+  const kpo::rgbd_rendered f = kpo::rgbd_renderer(cam, look).render(g.centreline, 7);
+  const kpo::rgbd_rendered ff = kpo::rgbd_renderer(cam_f, look).render(g.centreline, 7);
+  kpo::write_png(dir + "/rgbd_colour.png", f.rgb.view());
+  kpo::write_png(dir + "/rgbd_depth.png", f.depth_u16.view());
+  kpo::write_pfm(dir + "/rgbd_depth.pfm", ff.depth_f32.view());
+  kpo::write_rgbd_camera(dir + "/rgbd_camera.json", {cam, grid});
+  kpo::write_rgbd_camera(dir + "/rgbd_camera_f32.json", {cam_f, grid});
+  const kpo::rgbd_rendered empty = kpo::rgbd_renderer(cam, look).render({}, 9);
+  kpo::image_u16 clutter(k.width, k.height);
+  kpo::random_engine rng(3);
+  for (int y = 0; y < k.height; ++y)
+    for (int x = 0; x < k.width; ++x)
+      clutter(x, y) = static_cast<std::uint16_t>(rng.integer(300, 3000));
+  kpo::write_png(dir + "/rgbd_clutter_depth.png", clutter.view());
+  kpo::write_png(dir + "/rgbd_table_depth.png", empty.depth_u16.view());
+  std::ofstream(dir + "/rgbd_truth.pdata") << g.truth_pdata.to_string();
+  std::cout << "wrote " << dir << "; truth:\n" << g.truth_pdata;
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 2 && std::strcmp(argv[1], "--test-data") == 0) return write_test_data(argv[2]);
 #if defined(__SANITIZE_ADDRESS__)
   const int default_n = 2;
 #else

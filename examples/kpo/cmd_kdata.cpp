@@ -1,6 +1,8 @@
 // `kpo kdata --rgb F --height F --camera F [--background F] [--mask F] [--start X,Y]
 // [--debug DIR] [--json]` (docs/cli.md): one frame to K-data and P-data through the vision
-// pipeline (docs/vision.md).
+// pipeline (docs/vision.md). With an RGB-D camera file ("model": "pinhole",
+// docs/vision.md#rgbd), `--depth F` (16-bit PNG or float PFM) replaces `--height`: the frame
+// goes through the RGB-D front end (table plane fit, resampling onto the table grid) first.
 //
 // Text output: the K-data as comment lines (`#`), then the P-data's three rows, so the output
 // is itself a P-data file. JSON: {"kdata": {...}, "pdata": {"sigma": [...], "attr": [...]}}.
@@ -14,14 +16,17 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <variant>
 
 #include "kpo/geometry/kdata_ops.hpp"
 #include "kpo/geometry/kdata_to_pdata.hpp"
 #include "kpo/io/json.hpp"
 #include "kpo/io/png.hpp"
+#include "kpo/io/rgbd_camera_json.hpp"
 #include "kpo/io/svg.hpp"
 #include "kpo/vision/debug_pictures.hpp"
 #include "kpo/vision/pipeline.hpp"
+#include "kpo/vision/rgbd_frame.hpp"
 #include "tool.hpp"
 
 namespace {
@@ -29,8 +34,8 @@ namespace {
 using kpo::tool::usage_error;
 
 constexpr const char* usage_text =
-    "usage: kpo kdata --rgb F --height F --camera F [--background F[:HEIGHT]] [--mask F] "
-    "[--start X,Y] [--debug DIR] [--json]";
+    "usage: kpo kdata --rgb F (--height F | --depth F) --camera F [--background F[:HEIGHT]] "
+    "[--mask F] [--start X,Y] [--debug DIR] [--json]";
 
 std::string required(std::vector<std::string>& args, const std::string& name) {
   auto v = kpo::tool::take_option(args, name);
@@ -39,6 +44,48 @@ std::string required(std::vector<std::string>& args, const std::string& name) {
 }
 
 // The pictures of the stages reached, into `dir`.
+nlohmann::ordered_json plane_json(const kpo::rgbd_result& r) {
+  const auto& p = r.plane;
+  return {{"normal", {p.normal.x(), p.normal.y(), p.normal.z()}},
+          {"offset_m", p.offset},
+          {"tilt_deg", p.tilt * 180 / 3.141592653589793},
+          {"shift_m", p.shift},
+          {"rms_residual_m", p.rms},
+          {"noise_at_1m_m", p.noise_a},
+          {"points", p.points},
+          {"inliers", p.inliers}};
+}
+
+// The RGB-D front end's pictures: the colour frame, the plane's inliers (grey; other depth red,
+// no depth black), the resampled top-down frame and its coverage.
+void write_rgbd_debug(const std::string& dir, const kpo::image_u8& rgb, const kpo::rgbd_result& r) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw usage_error("--debug: cannot create directory '" + dir + "': " + ec.message());
+  const auto path = [&](const char* name) { return (fs::path(dir) / name).string(); };
+  kpo::write_png(path("rgbd_colour.png"), rgb.view());
+  kpo::image_u8 in(r.inliers.width(), r.inliers.height(), 3);
+  for (int y = 0; y < in.height(); ++y)
+    for (int x = 0; x < in.width(); ++x) {
+      const std::uint8_t v = r.inliers(x, y);
+      in(x, y, 0) = v == 255 ? 200 : (v == 128 ? 230 : 0);
+      in(x, y, 1) = v == 255 ? 200 : (v == 128 ? 40 : 0);
+      in(x, y, 2) = v == 255 ? 200 : (v == 128 ? 40 : 0);
+    }
+  kpo::write_png(path("rgbd_inliers.png"), in.view());
+  kpo::write_png(path("rgbd_top_down.png"), r.top_down.rgb.view());
+  kpo::write_png(path("rgbd_top_down_height.png"), r.top_down.height.view());
+  kpo::write_png(path("rgbd_coverage.png"), r.coverage.view());
+  nlohmann::ordered_json j;
+  j["plane"] = plane_json(r);
+  j["fill_height_m"] = r.fill_height;
+  j["grid"] = {r.top_down.rgb.width(), r.top_down.rgb.height()};
+  std::ofstream out(path("rgbd.json"));
+  out << j.dump(2) << '\n';
+  if (!out) throw usage_error("--debug: cannot write '" + path("rgbd.json") + "'");
+}
+
 void write_debug(const std::string& dir, const kpo::frame& f, const kpo::camera& cam,
                  const kpo::pipeline_stages& st, const std::string& error) {
   namespace fs = std::filesystem;
@@ -113,7 +160,8 @@ int run(kpo::tool::context& ctx) {
   auto& args = ctx.args;
   const bool json = kpo::tool::take_flag(args, "--json");
   const std::string rgb = required(args, "--rgb");
-  const std::string height = required(args, "--height");
+  const auto height = kpo::tool::take_option(args, "--height");
+  const auto depth = kpo::tool::take_option(args, "--depth");
   const std::string camera_file = required(args, "--camera");
   const auto background = kpo::tool::take_option(args, "--background");
   const auto mask_file = kpo::tool::take_option(args, "--mask");
@@ -121,9 +169,38 @@ int run(kpo::tool::context& ctx) {
   const auto debug = kpo::tool::take_option(args, "--debug");
   kpo::tool::reject_unknown_options(args);
   if (!args.empty()) throw usage_error("unexpected argument '" + args[0] + "'; " + usage_text);
+  if (height && depth) throw usage_error("give --height or --depth, not both; " + std::string(usage_text));
 
-  const kpo::camera cam = kpo::read_camera(camera_file);
-  const kpo::frame f = kpo::read_frame(rgb, height);
+  const auto any_camera = kpo::read_any_camera(camera_file);
+  kpo::camera cam;
+  kpo::frame f;
+  std::optional<kpo::rgbd_result> front;  // the RGB-D front end's result
+  if (const auto* rc = std::get_if<kpo::rgbd_camera_file>(&any_camera)) {
+    if (!depth)
+      throw usage_error("--depth is required with an RGB-D camera file (\"model\": \"pinhole\"); " +
+                        std::string(usage_text));
+    if (background || mask_file)
+      throw usage_error("--background and --mask work on top-down frames, not with --depth");
+    const kpo::image_u8 colour = kpo::read_png_u8(rgb, kpo::png_channels::rgb);
+    const kpo::depth_image d = kpo::read_depth(*depth, rc->camera);
+    const kpo::table_grid grid = rc->grid_or_default();
+    const kpo::rgbd_view view{colour.view(), d.u16.view(), d.f32.view()};
+    try {
+      front = kpo::rgbd_to_frame(view, rc->camera, grid);
+    } catch (const kpo::invalid_image& e) {
+      kpo::detail::raise<kpo::invalid_image>("'" + *depth + "': " + e.what());
+    }
+    if (debug) write_rgbd_debug(*debug, colour, *front);
+    cam = grid.cam;
+    f = front->top_down;
+  } else {
+    if (depth)
+      throw usage_error("--depth needs an RGB-D camera file (\"model\": \"pinhole\"); '" +
+                        camera_file + "' is a top-down camera: give --height");
+    if (!height) throw usage_error("--height is required; " + std::string(usage_text));
+    cam = std::get<kpo::camera>(any_camera);
+    f = kpo::read_frame(rgb, *height);
+  }
   kpo::pipeline_options opt;
   kpo::frame bg;
   if (background) {
@@ -174,8 +251,30 @@ int run(kpo::tool::context& ctx) {
     j["kdata"] = nlohmann::json(k);
     j["pdata"] =
         nlohmann::ordered_json{{"sigma", p.sigma_row()}, {"attr", nlohmann::json(p)["attr"]}};
+    if (front) {
+      j["plane"] = plane_json(*front);
+      nlohmann::ordered_json pts = nlohmann::ordered_json::array();
+      for (const auto& q : kpo::kdata_points_3d(k, f.view(), cam, 0.25 * width_px * cam.meters_per_pixel()))
+        pts.push_back(q ? nlohmann::ordered_json{q->x(), q->y(), q->z()} : nlohmann::ordered_json());
+      j["points_3d"] = pts;
+    }
     ctx.out << j.dump() << '\n';
   } else {
+    if (front) {
+      const auto& pl = front->plane;
+      ctx.out << std::setprecision(6) << "# table plane: tilt " << pl.tilt * 180 / 3.141592653589793
+              << " deg, shift " << pl.shift << " m, RMS residual " << pl.rms * 1000 << " mm, "
+              << pl.inliers << " of " << pl.points << " depth points\n";
+      ctx.out << "# 3-D points (fitted table frame, m): point x y z\n";
+      const auto pts = kpo::kdata_points_3d(k, f.view(), cam, 0.25 * width_px * cam.meters_per_pixel());
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        ctx.out << "# " << i;
+        if (pts[i])
+          ctx.out << ' ' << pts[i]->x() << ' ' << pts[i]->y() << ' ' << pts[i]->z() << '\n';
+        else
+          ctx.out << " no-data\n";
+      }
+    }
     print_text(ctx.out, k, p, width_px);
   }
   return kpo::tool::success;
@@ -183,8 +282,8 @@ int run(kpo::tool::context& ctx) {
 
 const kpo::tool::registrar reg{
     "kdata",
-    "--rgb F --height F --camera F [--background F] [--mask F] [--start X,Y] [--debug DIR] "
-    "[--json]  one frame to K-data and P-data (see docs/vision.md)",
+    "--rgb F (--height F | --depth F) --camera F [--background F] [--mask F] [--start X,Y] "
+    "[--debug DIR] [--json]  one frame to K-data and P-data (see docs/vision.md)",
     &run};
 
 }  // namespace
