@@ -180,10 +180,13 @@ int main(int argc, char** argv) {
                              std::to_string(cfg.crossings) + " crossings, tilt " +
                              std::to_string(tilt / deg) + "°, " + std::to_string(dist) + " m)";
     try {
-      const kpo::rgbd_renderer renderer(truth, look);
+      const kpo::rgbd_renderer renderer(truth, look, &ws.rays);
       const kpo::rgbd_rendered f = renderer.render(g->centreline, 99 + seed);
       double t0 = cpu_seconds();
-      const kpo::rgbd_result r = kpo::rgbd_to_frame(f.view(), nominal, grid, {}, ws);
+      kpo::rgbd_options ro;
+      // KPO_RGBD_FILL overrides rgbd_options::fill_fraction (how its default was chosen).
+      if (const char* e = std::getenv("KPO_RGBD_FILL")) ro.fill_fraction = std::atof(e);
+      const kpo::rgbd_result r = kpo::rgbd_to_frame(f.view(), nominal, grid, ro, ws);
       t_front.push_back(cpu_seconds() - t0);
       if (argc > 3 && i == 0) write_pictures(argv[3], f, r);
       // The true table in the camera file's frame: normal and offset.

@@ -98,8 +98,14 @@ class rgbd_renderer {
  public:
   /// @throws invalid_input for a bad configuration; invalid_image for a camera whose
   /// distortion cannot be inverted.
-  rgbd_renderer(const pinhole_camera& cam, const rgbd_render_config& cfg)
-      : cam_(cam), cfg_(cfg), rays_(cam) {
+  /// `rays`: a ray map of the same intrinsics to reuse (e.g. from an `rgbd_workspace`); any
+  /// other is ignored and the map is built.
+  rgbd_renderer(const pinhole_camera& cam, const rgbd_render_config& cfg,
+                const pinhole_ray_map* rays = nullptr)
+      : cam_(cam), cfg_(cfg),
+        rays_(rays != nullptr && rays->width > 0 && rays->intrinsics == cam.intrinsics()
+                  ? *rays
+                  : pinhole_ray_map(cam)) {
     validate(cfg_);
     light_ = cfg_.light.normalized();
   }

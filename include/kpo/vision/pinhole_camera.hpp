@@ -248,16 +248,18 @@ class pinhole_camera {
 };
 
 /// The undistorted rays of every pixel centre and every pixel corner of a camera, in the
-/// camera frame as normalised (x, y) (the ray is (x, y, 1)). Built once per camera; the
-/// front end (`rgbd_to_frame`) and the simulated camera use it.
+/// camera frame as normalised (x, y) (the ray is (x, y, 1)). Built once per set of intrinsics
+/// (the pose does not enter); the front end (`rgbd_to_frame`) and the simulated camera use it.
 struct pinhole_ray_map {
+  pinhole_intrinsics intrinsics;  ///< the camera's intrinsics (the map depends on nothing else)
   int width = 0, height = 0;
   std::vector<float> centre;  ///< 2·width·height: (x, y) of pixel (u, v) at 2(v·width + u)
   std::vector<float> corner;  ///< 2·(width+1)·(height+1): corner (u − ½, v − ½)
 
   pinhole_ray_map() = default;
   /// @throws invalid_image if the distortion cannot be inverted somewhere.
-  explicit pinhole_ray_map(const pinhole_camera& cam) : width(cam.width()), height(cam.height()) {
+  explicit pinhole_ray_map(const pinhole_camera& cam)
+      : intrinsics(cam.intrinsics()), width(cam.width()), height(cam.height()) {
     centre.resize(2 * static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
     corner.resize(2 * static_cast<std::size_t>(width + 1) * static_cast<std::size_t>(height + 1));
     for (int v = 0; v < height; ++v)

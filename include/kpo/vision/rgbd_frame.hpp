@@ -154,8 +154,11 @@ struct rgbd_options {
   double smoothing_sigmas = 2.5;
   double footprint = 1.25;  ///< each pixel is splatted as its footprint scaled by this
   /// The height (m) at which cells without data are looked up in the colour image (step 5);
-  /// negative = automatic: half the median height of the points above the table.
+  /// negative = automatic: `fill_fraction` × the median height of the points above the table
+  /// (0.7: chosen on simulated frames 0–299 of example 23 from 0.5, 0.7 and 0.9; lower
+  /// widens a strand into its shadow, higher thins a lower strand under a crossing).
   double fill_height = -1;
+  double fill_fraction = 0.7;
   /// Optional: pixels (255) left out of the plane fit, e.g. a known rope mask. Empty: none.
   view_u8 exclude;
 };
@@ -174,14 +177,14 @@ struct rgbd_result {
 };
 
 /// Scratch space of `rgbd_to_frame`, kept between frames (the ray map is rebuilt only when the
-/// camera changes).
+/// intrinsics change).
 struct rgbd_workspace {
-  std::optional<pinhole_camera> for_camera;
   pinhole_ray_map rays;
   std::vector<float> depth, smooth;
   std::vector<Eigen::Vector3d> points;
   std::vector<double> point_depth;
   std::vector<float> top;
+  std::vector<Eigen::Vector3f> corner_dirs;
 };
 
 namespace detail {
@@ -232,10 +235,8 @@ inline float depth_metres(const rgbd_view& f, const pinhole_camera& cam, int u, 
   if (o.smoothing < 0 || o.smoothing > 8 || o.plane_stride < 1 || o.plane_stride > 64 ||
       !(o.footprint >= 0.5 && o.footprint <= 4))
     detail::raise<invalid_input>("rgbd_options: smoothing, plane_stride or footprint out of range");
-  if (!ws.for_camera || !(*ws.for_camera == cam)) {
+  if (ws.rays.width == 0 || !(ws.rays.intrinsics == cam.intrinsics()))
     ws.rays = pinhole_ray_map(cam);
-    ws.for_camera = cam;
-  }
   const int w = cam.width(), h = cam.height();
   const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
   const auto at = [w](int u, int v) {
@@ -338,6 +339,15 @@ inline float depth_metres(const rgbd_view& f, const pinhole_camera& cam, int u, 
   const float gox = static_cast<float>(grid.cam.origin().x());
   const float goy = static_cast<float>(grid.cam.origin().y());
   const float half = 0.5f * static_cast<float>(o.footprint);
+  // The pixels' corner rays in the fitted table frame, once per frame.
+  ws.corner_dirs.resize(static_cast<std::size_t>(w + 1) * static_cast<std::size_t>(h + 1));
+  for (int v = 0; v <= h; ++v)
+    for (int u = 0; u <= w; ++u) {
+      const Eigen::Vector2d qq = ws.rays.corner_at(u, v);
+      ws.corner_dirs[static_cast<std::size_t>(v) * static_cast<std::size_t>(w + 1) +
+                     static_cast<std::size_t>(u)] =
+          rf * Eigen::Vector3f(static_cast<float>(qq.x()), static_cast<float>(qq.y()), 1.0f);
+    }
   std::uint8_t* rgb = res.top_down.rgb.data();
   std::uint16_t* hv = res.top_down.height.data();
   std::uint8_t* cov = res.coverage.data();
@@ -356,9 +366,9 @@ inline float depth_metres(const rgbd_view& f, const pinhole_camera& cam, int u, 
       const int cu[4] = {u, u + 1, u + 1, u}, cv[4] = {v, v, v + 1, v + 1};
       bool ok = true;
       for (int i = 0; i < 4; ++i) {
-        const Eigen::Vector2d qq = ws.rays.corner_at(cu[i], cv[i]);
-        const Eigen::Vector3f d = rf * Eigen::Vector3f(static_cast<float>(qq.x()),
-                                                       static_cast<float>(qq.y()), 1.0f);
+        const Eigen::Vector3f& d =
+            ws.corner_dirs[static_cast<std::size_t>(cv[i]) * static_cast<std::size_t>(w + 1) +
+                           static_cast<std::size_t>(cu[i])];
         if (!(d.z() < 0)) {
           ok = false;
           break;
@@ -424,7 +434,7 @@ inline float depth_metres(const rgbd_view& f, const pinhole_camera& cam, int u, 
       const double hh = res.plane.height_of(ws.points[i]);
       if (hh > res.plane.band(ws.point_depth[i], o.plane)) hs.push_back(hh);
     }
-    fill_h = 0.5 * detail::median_of(hs);
+    fill_h = o.fill_fraction * detail::median_of(hs);
   }
   res.fill_height = fill_h;
   const Eigen::Isometry3d to_camera = pose.inverse();
