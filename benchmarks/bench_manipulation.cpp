@@ -1,13 +1,17 @@
 // One plan step to both arms' full joint trajectories (docs/manipulation.md): robot-level
 // parameters on the present K-data (heights from the present frame), the Bézier path and via
-// points, the commands, the reach check of every commanded point, both arms' joint paths
-// (closed-form IK per sample, branch and yaw chosen once), the cut into actions and the
-// capsule clearance check. Inputs: random ropes generated in the default work area with 0–3
-// crossings and rendered, with random Cross parameters (over and under), set up outside the
-// timed region.
+// points, the commands, both arms' joint paths (closed-form IK, branch and yaw chosen once),
+// the cut into actions, the capsule clearance check and, for under-crossings whose arms come too
+// close, the search over the helper's grasps and both arms' elbows. Inputs: random ropes
+// generated in the default work area with 0–3 crossings and rendered, with random Cross
+// parameters (over and under), set up outside the timed region; the steps the default workcell
+// can execute, and separately the under-crossings it reports as arms_too_close.
 //
+// Each case runs with the fast joint-path search and with the reference one (argument 0 / 1,
+// `joint_path_algorithm`), on the same inputs.
 // Counters: median_us (median of one step over the inputs [µs]), p90_us, samples (mean joint
-// samples per step, both arms), under_pct (share of under-crossings, which plan both arms).
+// samples per step, both arms), solves (mean closed-form solves per step), under_pct (share of
+// under-crossings, which plan both arms).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -33,7 +37,9 @@ const kpo::camera& cam() {
   return c;
 }
 
-std::vector<input> make_inputs(bool under_only) {
+enum class kind { executable, under_executable, under_too_close };
+
+std::vector<input> make_inputs(kind k) {
   const kpo::workcell cell = kpo::default_workcell();
   std::vector<input> out;
   std::mt19937_64 rng(99);
@@ -42,7 +48,8 @@ std::vector<input> make_inputs(bool under_only) {
   rc.width = 500;
   rc.height = 700;
   const kpo::rope_renderer ren(cam(), rc);
-  for (std::uint64_t seed = 1; out.size() < 40 && seed < 400; ++seed) {
+  const bool under_only = k != kind::executable;
+  for (std::uint64_t seed = 1; out.size() < 40 && seed < 800; ++seed) {
     kpo::rope_generator_config g;
     g.crossings = static_cast<int>(seed % 4);
     const auto rope = kpo::try_generate_rope(cam(), 500, 700, g, seed);
@@ -62,7 +69,9 @@ std::vector<input> make_inputs(bool under_only) {
     in.pl.steps.push_back({{}, c});
     const kpo::frame_heights fh{in.frame.image.view(), cam(), 0.004, 0.004};
     try {
-      if (!kpo::plan_step_motion(in.pl, 1, in.present, fh, cell, cell.main.home, cell.helper.home).ok())
+      const kpo::step_status st =
+          kpo::plan_step_motion(in.pl, 1, in.present, fh, cell, cell.main.home, cell.helper.home).status;
+      if (st != (k == kind::under_too_close ? kpo::step_status::arms_too_close : kpo::step_status::ok))
         continue;
     } catch (const kpo::invalid_command&) {
       continue;
@@ -72,41 +81,50 @@ std::vector<input> make_inputs(bool under_only) {
   return out;
 }
 
-void step(benchmark::State& state, bool under_only) {
+void step(benchmark::State& state, kind k) {
   const kpo::workcell cell = kpo::default_workcell();
-  const std::vector<input> inputs = make_inputs(under_only);
+  static std::vector<input> cache[3];
+  std::vector<input>& inputs = cache[static_cast<int>(k)];
+  if (inputs.empty()) inputs = make_inputs(k);
   if (inputs.empty()) {
-    state.SkipWithError("no plannable inputs");
+    state.SkipWithError("no inputs");
     return;
   }
+  kpo::step_options so;
+  so.motion.path.algorithm =
+      state.range(0) == 0 ? kpo::joint_path_algorithm::fast : kpo::joint_path_algorithm::reference;
   std::vector<double> us;
-  double samples = 0, under = 0;
+  double samples = 0, under = 0, solves = 0;
   std::size_t i = 0;
   for (auto _ : state) {
     const input& in = inputs[i++ % inputs.size()];
     const kpo::frame_heights fh{in.frame.image.view(), cam(), 0.004, 0.004};
     const auto t0 = std::chrono::steady_clock::now();
     const kpo::step_plan sp =
-        kpo::plan_step_motion(in.pl, 1, in.present, fh, cell, cell.main.home, cell.helper.home);
+        kpo::plan_step_motion(in.pl, 1, in.present, fh, cell, cell.main.home, cell.helper.home, so);
     benchmark::DoNotOptimize(sp);
     us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
     for (const auto& a : sp.motion.actions)
       if (const auto* t = std::get_if<kpo::joint_trajectory>(&a.what)) samples += static_cast<double>(t->q.size());
+    for (const auto& p : sp.motion.paths) solves += static_cast<double>(p.exact_solves);
     under += sp.parameters.cross_move.direction == kpo::level::lower;
   }
   std::sort(us.begin(), us.end());
   state.counters["median_us"] = us[us.size() / 2];
   state.counters["p90_us"] = us[us.size() * 9 / 10];
   state.counters["samples"] = samples / static_cast<double>(us.size());
+  state.counters["solves"] = solves / static_cast<double>(us.size());
   state.counters["under_pct"] = 100 * under / static_cast<double>(us.size());
   state.counters["inputs"] = static_cast<double>(inputs.size());
 }
 
-void BM_step_to_trajectories(benchmark::State& s) { step(s, false); }
-void BM_under_crossing_step(benchmark::State& s) { step(s, true); }
+void BM_step_to_trajectories(benchmark::State& s) { step(s, kind::executable); }
+void BM_under_crossing_step(benchmark::State& s) { step(s, kind::under_executable); }
+void BM_under_crossing_too_close(benchmark::State& s) { step(s, kind::under_too_close); }
 
 }  // namespace
 
-BENCHMARK(BM_step_to_trajectories)->Unit(benchmark::kMicrosecond)->Iterations(400);
-BENCHMARK(BM_under_crossing_step)->Unit(benchmark::kMicrosecond)->Iterations(400);
+BENCHMARK(BM_step_to_trajectories)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->Iterations(200);
+BENCHMARK(BM_under_crossing_step)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->Iterations(200);
+BENCHMARK(BM_under_crossing_too_close)->Arg(0)->Unit(benchmark::kMicrosecond)->Iterations(80);
 BENCHMARK_MAIN();

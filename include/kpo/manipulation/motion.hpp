@@ -32,6 +32,12 @@ struct motion_options {
   /// other arm's way and out of the camera's view.
   bool return_home = true;
   joint_path_options path;  ///< sampling, continuity and speeds of the joint paths
+  /// The smallest gap the two arms' capsules may leave between them [m]: a motion that comes
+  /// closer is not `ok()` (docs/manipulation.md#clearance).
+  double min_clearance = 0.02;
+  /// When the arms' first paths come closer than `min_clearance`, at most this many other start
+  /// candidates of each arm's path are tried (`plan_motion`).
+  std::size_t clearance_search = 4;
 };
 
 /// One arm's hand poses for a command list: pose k was made by command `command[k]`;
@@ -119,9 +125,15 @@ struct step_motion {
   std::array<joint_path_result, 2> paths;     ///< the whole hand path of each arm
   std::vector<motion_action> actions;         ///< in execution order
   clearance_report clearance;
-  ik_status status = ik_status::success;
-  std::string failure;  ///< names the arm, the command and the pose when status ≠ success
-  [[nodiscard]] bool ok() const noexcept { return status == ik_status::success; }
+  ik_status status = ik_status::success;  ///< of the joint paths
+  double min_clearance = 0.0;             ///< the margin the motion was planned with [m]
+  /// Names the arm, the command and the pose when a path could not be planned, or the links
+  /// and the gap when the arms come closer than `min_clearance`; empty when ok().
+  std::string failure;
+  /// Both arms' joint paths exist (they may still come too close to each other).
+  [[nodiscard]] bool planned() const noexcept { return status == ik_status::success; }
+  /// Planned, and the arms keep `min_clearance` apart along the whole motion.
+  [[nodiscard]] bool ok() const noexcept { return planned() && clearance.ok(min_clearance); }
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -186,21 +198,40 @@ struct capsule_model {
 /// The clearance of the two arms of `cell` along `actions`, executed in order from the joints
 /// `main_q`, `helper_q` (one arm moves at a time; the other stands where it is): at every sample
 /// of every trajectory, the gap between every link capsule of one arm and every capsule of the
-/// other, and between the hands. Cost: 64 segment distances per sample.
+/// other, and between the hands. Cost: one forward kinematics per sample and, for the pairs
+/// whose bounding spheres are closer than the smallest gap found so far, a segment distance.
+/// With `stop_below`, the check stops at the first sample whose gap is smaller (the report then
+/// holds that gap, an upper bound of the smallest): for searches that only compare.
 [[nodiscard]] inline clearance_report check_clearance(const workcell& cell,
                                                       const std::vector<motion_action>& actions,
                                                       Eigen::VectorXd main_q, Eigen::VectorXd helper_q,
-                                                      const capsule_model& m = {}) {
+                                                      const capsule_model& m = {},
+                                                      double stop_below = -std::numeric_limits<double>::infinity()) {
   clearance_report rep;
   std::array<capsule, 8> cm = arm_capsules(cell.main.model, main_q, m);
   std::array<capsule, 8> ch = arm_capsules(cell.helper.model, helper_q, m);
+  // Each capsule's bounding sphere (centre, radius): a pair whose spheres are farther apart than
+  // the smallest gap found so far cannot lower it and is skipped (the minima stay exact).
+  std::array<Eigen::Vector3d, 8> sm, sh;
+  std::array<double, 8> rm{}, rh{};
+  const auto spheres = [](const std::array<capsule, 8>& c, std::array<Eigen::Vector3d, 8>& ctr,
+                          std::array<double, 8>& rad) {
+    for (std::size_t i = 0; i < 8; ++i) {
+      ctr[i] = 0.5 * (c[i].a + c[i].b);
+      rad[i] = 0.5 * (c[i].b - c[i].a).norm() + c[i].radius;
+    }
+  };
+  spheres(cm, sm, rm);
+  spheres(ch, sh, rh);
   const auto measure = [&](std::size_t ai, std::size_t k) {
     for (std::size_t i = 0; i < 8; ++i)
       for (std::size_t j = 0; j < 8; ++j) {
-        const double g =
-            segment_distance(cm[i].a, cm[i].b, ch[j].a, ch[j].b) - cm[i].radius - ch[j].radius;
         const bool hand = i == 7 && j == 7;
         double& slot = hand ? rep.min_hand : rep.min_link;
+        const double bound = slot + rm[i] + rh[j];
+        if ((sm[i] - sh[j]).squaredNorm() >= bound * bound) continue;
+        const double g =
+            segment_distance(cm[i].a, cm[i].b, ch[j].a, ch[j].b) - cm[i].radius - ch[j].radius;
         if (g < slot) {
           slot = g;
           if (g <= std::min(rep.min_hand, rep.min_link)) {
@@ -220,11 +251,15 @@ struct capsule_model {
     if (!t) continue;
     const bool main = actions[ai].arm == arm_id::main;
     for (std::size_t k = 0; k < t->q.size(); ++k) {
-      if (main)
+      if (main) {
         cm = arm_capsules(cell.main.model, t->q[k], m);
-      else
+        spheres(cm, sm, rm);
+      } else {
         ch = arm_capsules(cell.helper.model, t->q[k], m);
+        spheres(ch, sh, rh);
+      }
       measure(ai, k);
+      if (std::min(rep.min_link, rep.min_hand) < stop_below) return rep;
     }
     if (!t->q.empty()) (main ? main_q : helper_q) = t->q.back();
   }
@@ -252,6 +287,100 @@ inline joint_trajectory slice(const joint_trajectory& t, std::size_t from, std::
 }
 }  // namespace detail
 
+namespace detail {
+
+// One arm's part of a motion: its hand poses, its joint path and the whole trajectory (the
+// transit from the present joints, the path, the way home), waypoints shifted.
+struct arm_motion {
+  hand_path hands;
+  joint_path_result path;
+  joint_trajectory full;
+};
+
+inline joint_trajectory full_trajectory(const workcell_arm<pa10>& arm, const Eigen::VectorXd& present,
+                                        const joint_trajectory& path, const motion_options& opt) {
+  joint_trajectory t = joint_line(present, path.q.front(), opt.path.max_joint_step);
+  const std::size_t shift = t.q.size() - 1;
+  t.q.insert(t.q.end(), path.q.begin() + 1, path.q.end());
+  for (const std::size_t w : path.waypoints) t.waypoints.push_back(w + shift);
+  if (opt.return_home) {
+    const joint_trajectory home = joint_line(path.q.back(), arm.home, opt.path.max_joint_step);
+    t.q.insert(t.q.end(), home.q.begin() + 1, home.q.end());
+  }
+  return t;
+}
+
+// Cuts both arms' whole trajectories into actions in command order: one trajectory per run of
+// an arm's commands between gripper actions (and between the other arm's moves), so the arm
+// never stops at a via point.
+inline std::vector<motion_action> cut_actions(const workcell& cell,
+                                              const std::vector<robot_command>& commands,
+                                              const std::array<const arm_motion*, 2>& arm,
+                                              const motion_options& opt) {
+  const std::array<arm_id, 2> arms{arm_id::main, arm_id::helper};
+  std::vector<motion_action> actions;
+  std::array<std::size_t, 2> at{0, 0};    // first sample of each arm's pending trajectory
+  std::array<std::size_t, 2> upto{0, 0};  // last sample it reaches so far
+  std::array<std::size_t, 2> pose{0, 0};  // next pose of each arm
+  std::array<std::size_t, 2> first_cmd{0, 0};
+  std::array<std::size_t, 2> last_cmd{0, 0};
+  for (std::size_t ci = 0; ci < commands.size(); ++ci)
+    last_cmd[arm_of(commands[ci]) == arm_id::main ? 0 : 1] = ci;
+  const auto flush = [&](std::size_t a) {
+    if (upto[a] <= at[a]) return;
+    joint_trajectory s = slice(arm[a]->full, at[a], upto[a]);
+    time_from_speeds(s, cell.arm(arms[a]).model.max_speeds(), opt.path);
+    actions.push_back({arms[a], first_cmd[a], std::move(s)});
+    at[a] = upto[a];
+  };
+  const auto piece = [&](std::size_t a, std::size_t last_pose, std::size_t ci) {
+    flush(1 - a);
+    if (upto[a] == at[a]) first_cmd[a] = ci;
+    upto[a] = std::max(upto[a], arm[a]->full.waypoints[last_pose]);
+    pose[a] = last_pose + 1;
+  };
+  for (std::size_t ci = 0; ci < commands.size(); ++ci) {
+    const robot_command& c = commands[ci];
+    const std::size_t a = arm_of(c) == arm_id::main ? 0 : 1;
+    const hand_path& h = arm[a]->hands;
+    const std::size_t first = pose[a];
+    std::size_t last = first;
+    while (last < h.command.size() && h.command[last] == ci) ++last;  // poses [first, last)
+    if (std::holds_alternative<release_rope>(c)) {
+      flush(0);
+      flush(1);
+      actions.push_back({arms[a], ci, gripper_action::open});
+      if (last > first) piece(a, last - 1, ci);
+    } else {
+      if (last > first) piece(a, last - 1, ci);
+      if (std::holds_alternative<grasp_rope>(c)) {
+        flush(0);
+        flush(1);
+        actions.push_back({arms[a], ci, gripper_action::close});
+      }
+    }
+    if (opt.return_home && ci == last_cmd[a]) {  // the way home joins the arm's last piece
+      flush(1 - a);
+      if (upto[a] == at[a]) first_cmd[a] = ci;
+      upto[a] = arm[a]->full.q.size() - 1;
+    }
+  }
+  flush(0);
+  flush(1);
+  return actions;
+}
+
+inline double smallest_gap(const clearance_report& c) noexcept { return std::min(c.min_link, c.min_hand); }
+
+inline std::string clearance_failure(const clearance_report& c, double margin) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "the arms come within %.3f m of each other (%s, action %zu, sample %zu), less than the %.3f m margin",
+                smallest_gap(c), c.where.c_str(), c.action + 1, c.sample, margin);
+  return buf;
+}
+
+}  // namespace detail
+
 /// Plans both arms' motions for `commands` in `cell`, each arm starting from its present joints
 /// (`main_q`, `helper_q`):
 /// - each arm's hand poses (`hand_poses`) become one joint path (`plan_joint_path`: the branch,
@@ -263,104 +392,114 @@ inline joint_trajectory slice(const joint_trajectory& t, std::size_t from, std::
 ///   commands between gripper actions (the arm does not stop at via points), the gripper
 ///   closing after grasp_rope's descent and opening before release_rope's retreat;
 /// - trajectories are timed within the joint speeds (`opt.path.speed_scale`);
-/// - the two arms' clearance is measured (`check_clearance`).
+/// - the two arms' clearance is measured (`check_clearance`). When both arms move and come
+///   closer than `opt.min_clearance`, the redundancy is chosen against the clearance: the
+///   helper's other start candidates (`joint_path_search`: other branches and arm-angle
+///   intervals, so another elbow), then the main arm's, each with the helper's, at most
+///   `opt.clearance_search` of each; the first combination that keeps the margin is taken, else
+///   the one with the largest gap, and `ok()` is false with `failure` naming the links.
 /// An arm without commands stays where it is. When an arm's path cannot be planned, `status`
 /// says why and `failure` names the arm, the command and the pose.
 /// @throws invalid_command for malformed commands (`hand_poses`); invalid_kinematics for
-///   malformed joints.
+///   malformed joints or options.
 [[nodiscard]] inline step_motion plan_motion(const workcell& cell, std::vector<robot_command> commands,
                                              const Eigen::VectorXd& main_q,
                                              const Eigen::VectorXd& helper_q,
                                              const motion_options& opt = {},
                                              const capsule_model& capsules = {}) {
+  if (!(opt.min_clearance >= 0) || !std::isfinite(opt.min_clearance))
+    detail::raise<invalid_kinematics>("min_clearance must be a non-negative number");
   step_motion out;
   out.commands = std::move(commands);
+  out.min_clearance = opt.min_clearance;
   const std::array<arm_id, 2> arms{arm_id::main, arm_id::helper};
   const std::array<const Eigen::VectorXd*, 2> present{&main_q, &helper_q};
-  std::array<joint_trajectory, 2> full;  // transit + path, waypoints shifted
+  std::array<detail::arm_motion, 2> am;
+  std::array<joint_path_options, 2> po{opt.path, opt.path};
   for (std::size_t a = 0; a < 2; ++a) {
     cell.arm(arms[a]).model.chain().check_joints(*present[a]);
-    out.hands[a] = hand_poses(out.commands, arms[a], opt);
-    if (out.hands[a].poses.empty()) continue;
-    joint_path_options po = opt.path;
-    po.start = *present[a];
-    out.paths[a] = plan_joint_path(cell.arm(arms[a]).model, out.hands[a].poses, po);
-    if (!out.paths[a].ok()) {
-      const std::size_t w = out.paths[a].failed_waypoint;
-      const Eigen::Vector3d p = out.hands[a].poses[w].translation();
+    am[a].hands = hand_poses(out.commands, arms[a], opt);
+    if (am[a].hands.poses.empty()) continue;
+    po[a].start = *present[a];
+    am[a].path = plan_joint_path(cell.arm(arms[a]).model, am[a].hands.poses, po[a]);
+    if (!am[a].path.ok()) {
+      const std::size_t w = am[a].path.failed_waypoint;
+      const Eigen::Vector3d p = am[a].hands.poses[w].translation();
       char buf[128];
       std::snprintf(buf, sizeof buf, "hand pose %zu at (%.3f, %.3f, %.3f) m, yaw %.1f deg", w + 1,
-                    p.x(), p.y(), p.z(), out.hands[a].yaw[w] * 180 / std::numbers::pi);
-      const std::size_t ci = out.hands[a].command[w];
-      out.status = out.paths[a].status;
+                    p.x(), p.y(), p.z(), am[a].hands.yaw[w] * 180 / std::numbers::pi);
+      const std::size_t ci = am[a].hands.command[w];
+      out.status = am[a].path.status;
       out.failure = to_string(arms[a]) + " arm: command " + std::to_string(ci + 1) + " (" +
                     to_string(out.commands[ci]) + "), " + buf + ": " +
-                    std::string(to_string(out.paths[a].status));
+                    std::string(to_string(am[a].path.status));
+      out.hands = {std::move(am[0].hands), std::move(am[1].hands)};
+      out.paths = {std::move(am[0].path), std::move(am[1].path)};
       return out;
     }
-    const joint_trajectory& path = out.paths[a].trajectory;
-    joint_trajectory t = detail::joint_line(*present[a], path.q.front(), po.max_joint_step);
-    const std::size_t shift = t.q.size() - 1;
-    t.q.insert(t.q.end(), path.q.begin() + 1, path.q.end());
-    for (const std::size_t w : path.waypoints) t.waypoints.push_back(w + shift);
-    if (opt.return_home) {
-      const joint_trajectory home =
-          detail::joint_line(path.q.back(), cell.arm(arms[a]).home, po.max_joint_step);
-      t.q.insert(t.q.end(), home.q.begin() + 1, home.q.end());
-    }
-    full[a] = std::move(t);
+    am[a].full = detail::full_trajectory(cell.arm(arms[a]), *present[a], am[a].path.trajectory, opt);
   }
-  // Cut into actions in command order: one trajectory per run of an arm's commands between
-  // gripper actions (and between the other arm's moves), so the arm never stops at a via point.
-  std::array<std::size_t, 2> at{0, 0};      // first sample of each arm's pending trajectory
-  std::array<std::size_t, 2> upto{0, 0};    // last sample it reaches so far
-  std::array<std::size_t, 2> pose{0, 0};    // next pose of each arm
-  std::array<std::size_t, 2> first_cmd{0, 0};
-  std::array<std::size_t, 2> last_cmd{0, 0};
-  for (std::size_t ci = 0; ci < out.commands.size(); ++ci)
-    last_cmd[arm_of(out.commands[ci]) == arm_id::main ? 0 : 1] = ci;
-  const auto flush = [&](std::size_t a) {
-    if (upto[a] <= at[a]) return;
-    joint_trajectory s = detail::slice(full[a], at[a], upto[a]);
-    detail::time_from_speeds(s, cell.arm(arms[a]).model.max_speeds(), opt.path);
-    out.actions.push_back({arms[a], first_cmd[a], std::move(s)});
-    at[a] = upto[a];
+  const auto evaluate = [&](const detail::arm_motion& m, const detail::arm_motion& h,
+                            std::vector<motion_action>& actions, double stop_below) {
+    actions = detail::cut_actions(cell, out.commands, {&m, &h}, opt);
+    return check_clearance(cell, actions, main_q, helper_q, capsules, stop_below);
   };
-  const auto piece = [&](std::size_t a, std::size_t last_pose, std::size_t ci) {
-    flush(1 - a);
-    if (upto[a] == at[a]) first_cmd[a] = ci;
-    upto[a] = std::max(upto[a], full[a].waypoints[last_pose]);
-    pose[a] = last_pose + 1;
-  };
-  for (std::size_t ci = 0; ci < out.commands.size(); ++ci) {
-    const robot_command& c = out.commands[ci];
-    const std::size_t a = arm_of(c) == arm_id::main ? 0 : 1;
-    const hand_path& h = out.hands[a];
-    const std::size_t first = pose[a];
-    std::size_t last = first;
-    while (last < h.command.size() && h.command[last] == ci) ++last;  // poses [first, last)
-    if (std::holds_alternative<release_rope>(c)) {
-      flush(0);
-      flush(1);
-      out.actions.push_back({arms[a], ci, gripper_action::open});
-      if (last > first) piece(a, last - 1, ci);
-    } else {
-      if (last > first) piece(a, last - 1, ci);
-      if (std::holds_alternative<grasp_rope>(c)) {
-        flush(0);
-        flush(1);
-        out.actions.push_back({arms[a], ci, gripper_action::close});
+  out.clearance = evaluate(am[0], am[1], out.actions, -std::numeric_limits<double>::infinity());
+  if (!out.clearance.ok(opt.min_clearance) && !am[0].hands.poses.empty() &&
+      !am[1].hands.poses.empty() && opt.clearance_search > 0) {
+    // The redundancy against the clearance: other start candidates of the helper, then of the
+    // main arm with each of the helper's.
+    const auto candidates = [&](std::size_t a) {
+      std::vector<detail::arm_motion> c;
+      joint_path_options o = po[a];
+      o.algorithm = joint_path_algorithm::fast;
+      o.branch = am[a].path.branch;  // other elbows, not other branches (docs/manipulation.md)
+      o.starts_per_interval = 4;
+      joint_path_search s(cell.arm(arms[a]).model, am[a].hands.poses, o);
+      while (c.size() < opt.clearance_search) {
+        std::optional<joint_path_result> r = s.next();
+        if (!r) break;
+        if (r->trajectory.q.front() == am[a].path.trajectory.q.front()) continue;  // the first
+        detail::arm_motion x{am[a].hands, std::move(*r), {}};
+        x.full = detail::full_trajectory(cell.arm(arms[a]), *present[a], x.path.trajectory, opt);
+        c.push_back(std::move(x));
+      }
+      return c;
+    };
+    std::array<const detail::arm_motion*, 2> best{&am[0], &am[1]};
+    double best_gap = detail::smallest_gap(out.clearance);
+    std::vector<motion_action> actions;
+    bool found = false;
+    const std::vector<detail::arm_motion> helpers = candidates(1);
+    const auto try_pair = [&](const detail::arm_motion& m, const detail::arm_motion& h) {
+      const clearance_report c = evaluate(m, h, actions, best_gap);
+      if (detail::smallest_gap(c) > best_gap) {
+        best_gap = detail::smallest_gap(c);
+        best = {&m, &h};
+        out.clearance = c;
+        out.actions = std::move(actions);
+      }
+      return c.ok(opt.min_clearance);
+    };
+    for (const detail::arm_motion& h : helpers)
+      if ((found = try_pair(am[0], h))) break;
+    std::vector<detail::arm_motion> mains;
+    if (!found) {
+      mains = candidates(0);
+      for (const detail::arm_motion& m : mains) {
+        if ((found = try_pair(m, am[1]))) break;
+        for (const detail::arm_motion& h : helpers)
+          if ((found = try_pair(m, h))) break;
+        if (found) break;
       }
     }
-    if (opt.return_home && ci == last_cmd[a]) {  // the way home joins the arm's last piece
-      flush(1 - a);
-      if (upto[a] == at[a]) first_cmd[a] = ci;
-      upto[a] = full[a].q.size() - 1;
-    }
+    std::array<detail::arm_motion, 2> chosen{*best[0], *best[1]};
+    am = std::move(chosen);
   }
-  flush(0);
-  flush(1);
-  out.clearance = check_clearance(cell, out.actions, main_q, helper_q, capsules);
+  out.hands = {std::move(am[0].hands), std::move(am[1].hands)};
+  out.paths = {std::move(am[0].path), std::move(am[1].path)};
+  if (!out.clearance.ok(opt.min_clearance))
+    out.failure = detail::clearance_failure(out.clearance, opt.min_clearance);
   return out;
 }
 
@@ -372,10 +511,14 @@ struct execution_result {
 };
 
 /// Executes a planned motion on the two arms' backends, action by action, stopping at the first
-/// trajectory that does not complete or grasp that holds nothing.
+/// trajectory that does not complete or grasp that holds nothing. A motion that is not `ok()` —
+/// not planned, or whose arms come closer than its margin — is not started: the result says
+/// why (`step_motion::failure`) and nothing moves.
 template <RobotBackend MainB, RobotBackend HelperB>
 execution_result execute_motion(const step_motion& m, MainB& main, HelperB& helper) {
   execution_result r;
+  if (!m.ok())
+    return {false, 0, "not executed: " + (m.failure.empty() ? std::string("the motion is not planned") : m.failure)};
   for (std::size_t i = 0; i < m.actions.size(); ++i) {
     const motion_action& a = m.actions[i];
     const std::string who = to_string(a.arm) + " arm, command " + std::to_string(a.command + 1) +

@@ -135,14 +135,30 @@ struct reach_report {
 };
 
 namespace detail {
-inline bool reaches(const pa10& k, const Eigen::Isometry3d& pose, const Eigen::VectorXd&,
+// The PA10: some branch has a feasible arm angle there (the home joints' branch first), and the
+// closed form at the middle of its interval confirms it; else the status of the pose.
+inline bool reaches(const pa10& k, const Eigen::Isometry3d& pose, const Eigen::VectorXd& home,
                     ik_status& why) {
+  const srs_ik& ik = k.analytic();
+  const int first = home.size() == 7 ? ik.branch_of(home).index() : 0;
+  for (int i = 0; i < 8; ++i) {
+    const srs_branch br = srs_branch::from_index((first + i) % 8);
+    for (const arm_angle_interval& iv : ik.feasible_arm_angles(pose, br, true)) {
+      srs_ik_options o;
+      o.branch = br;
+      o.symmetric_yaw = true;
+      o.arm_angle = 0.5 * (iv.lower + iv.upper);
+      if (k.solve(pose, o).ok()) {
+        why = ik_status::success;
+        return true;
+      }
+    }
+  }
   srs_ik_options o;
-  o.policy = srs_policy::max_margin;
-  o.symmetric_yaw = true;
-  const srs_ik_result r = k.solve(pose, o);
-  why = r.status;
-  return r.ok();
+  o.arm_angle = 0.0;
+  why = k.solve(pose, o).status;
+  if (why == ik_status::success) why = ik_status::joint_limits;
+  return false;
 }
 template <Kinematics K>
 bool reaches(const K& k, const Eigen::Isometry3d& pose, const Eigen::VectorXd& seed,

@@ -39,6 +39,17 @@ namespace kpo {
   return t;
 }
 
+/// The search of the PA10 overload of `plan_joint_path` (docs/kinematics.md#joint-paths).
+enum class joint_path_algorithm : unsigned char {
+  /// Start candidates from the first pose's feasible arm-angle intervals, tried in order
+  /// (nearest the start first) with an early exit; each tracked coarse to fine (exact solves
+  /// at nodes, joint-space interpolation checked by forward kinematics in between).
+  fast,
+  /// Every branch's maximum-margin start and every other interval's middle, each tracked by
+  /// an exact solve at every sample; the best by margin (kept for comparison: benchmarks).
+  reference,
+};
+
 /// Options of `plan_joint_path`.
 struct joint_path_options {
   double max_position_step = 0.005;                           ///< Cartesian sample spacing [m]
@@ -55,6 +66,21 @@ struct joint_path_options {
   /// The arm's current configuration: among start configurations of similar margin
   /// (≥ half the best), the one nearest to it is taken.
   std::optional<Eigen::VectorXd> start;
+  /// How the PA10 overload of `plan_joint_path` searches (docs/kinematics.md#joint-paths).
+  joint_path_algorithm algorithm = joint_path_algorithm::fast;
+  /// `fast` only: a run of samples between two exactly solved ones is filled by joint-space
+  /// interpolation when forward kinematics of every filled sample lies within this distance
+  /// [m] and `interpolation_rotation_tolerance` [rad] of its Cartesian sample (0: solve every
+  /// sample exactly, as `reference` does).
+  double interpolation_tolerance = 5e-4;
+  double interpolation_rotation_tolerance = 5e-3;
+  /// `fast` only: the longest run of samples filled by interpolation.
+  std::size_t max_interpolated_run = 16;
+  /// `fast` only: start candidates only in this branch (e.g. the present joints', so that no
+  /// transit passes a singularity).
+  std::optional<srs_branch> branch;
+  /// `fast` only: start candidates per feasible arm-angle interval, at (k + ½)/n of it.
+  std::size_t starts_per_interval = 1;
 };
 
 /// A joint trajectory of an arm with any number of joints: joints at increasing times, moving
@@ -76,6 +102,8 @@ struct joint_path_result {
   srs_branch branch{};       ///< the branch held along the whole path
   bool yaw_flipped = false;  ///< the hand is turned by π relative to the poses
   double min_margin = 0.0;   ///< smallest `srs_ik::margin` along the trajectory
+  std::size_t exact_solves = 0;  ///< closed-form solves the search spent (all candidates)
+  std::size_t candidates = 0;    ///< start candidates tracked
   [[nodiscard]] bool ok() const noexcept { return status == ik_status::success; }
 };
 
@@ -161,12 +189,42 @@ inline void check_path_options(const joint_path_options& opt) {
     raise<invalid_kinematics>("speed_scale must be in (0, 1]");
   if (!(opt.min_sample_time >= 0) || !std::isfinite(opt.min_sample_time))
     raise<invalid_kinematics>("min_sample_time must be a non-negative number");
+  if (!(opt.interpolation_tolerance >= 0) || !(opt.interpolation_rotation_tolerance >= 0) ||
+      !std::isfinite(opt.interpolation_tolerance) ||
+      !std::isfinite(opt.interpolation_rotation_tolerance))
+    raise<invalid_kinematics>("interpolation tolerances must be non-negative numbers");
+  if (opt.max_interpolated_run == 0)
+    raise<invalid_kinematics>("max_interpolated_run must be at least 1");
+}
+
+// Shifts the joints that turn a full turn or more by whole turns (half turns for joint 7 with a
+// symmetric yaw) so that their whole excursion along `qs` fits the limits, centred; false when
+// it cannot fit.
+inline bool fit_full_turn_joints(std::vector<Eigen::Matrix<double, 7, 1>>& qs,
+                                 const Eigen::Matrix<double, 7, 1>& lo,
+                                 const Eigen::Matrix<double, 7, 1>& hi, bool symmetric_yaw) {
+  for (int i = 0; i < 7; ++i) {
+    if (hi(i) - lo(i) < 2 * std::numbers::pi) continue;
+    const double per = (i == 6 && symmetric_yaw) ? std::numbers::pi : 2 * std::numbers::pi;
+    double mn = qs[0](i), mx = qs[0](i);
+    for (const auto& q : qs) {
+      mn = std::min(mn, q(i));
+      mx = std::max(mx, q(i));
+    }
+    const double kmin = std::ceil((lo(i) - mn) / per), kmax = std::floor((hi(i) - mx) / per);
+    if (kmin > kmax) return false;
+    const double kc =
+        std::clamp(std::nearbyint((0.5 * (lo(i) + hi(i)) - 0.5 * (mn + mx)) / per), kmin, kmax);
+    for (auto& q : qs) q(i) = std::clamp(q(i) + kc * per, lo(i), hi(i));
+  }
+  return true;
 }
 
 }  // namespace detail
 
 /// Plans a joint trajectory through `poses` (the hand poses of the robot commands, in order)
-/// for the PA10 model `arm`.
+/// for the PA10 model `arm`: the `reference` algorithm (`joint_path_algorithm`), kept beside
+/// the fast one (`joint_path_search`) to measure it against.
 ///
 /// The path is sampled (linear position, slerp rotation) at `max_position_step` /
 /// `max_rotation_step`. Start candidates are every branch's maximum-margin solution of the
@@ -183,9 +241,8 @@ inline void check_path_options(const joint_path_options& opt) {
 /// Cost: O(candidates · samples) closed-form solves (≈ 20 · path length / 5 mm · 2 µs).
 /// @throws invalid_kinematics for an empty path, a non-rigid pose (names its index) or
 ///   unusable options.
-[[nodiscard]] inline joint_path_result plan_joint_path(const pa10& arm,
-                                                       std::span<const Eigen::Isometry3d> poses,
-                                                       const joint_path_options& opt = {}) {
+[[nodiscard]] inline joint_path_result plan_joint_path_reference(
+    const pa10& arm, std::span<const Eigen::Isometry3d> poses, const joint_path_options& opt = {}) {
   using vec7 = Eigen::Matrix<double, 7, 1>;
   if (poses.empty()) detail::raise<invalid_kinematics>("joint path needs at least one pose");
   detail::check_path_options(opt);
@@ -232,11 +289,13 @@ inline void check_path_options(const joint_path_options& opt) {
   track.keep_branch = true;
   track.symmetric_yaw = opt.symmetric_yaw;
   track.defer_periodic_limits = true;
+  std::size_t solves = 0;
   for (const vec7& q0 : starts) {
     std::vector<vec7> qs{q0};
     qs.reserve(ns);
     std::size_t k = 1;
     for (; k < ns; ++k) {
+      ++solves;
       const srs_ik_result r = ik.solve(samples[k], qs.back(), track);
       if (!r.ok() || (r.q - qs.back()).cwiseAbs().maxCoeff() > opt.max_joint_step) break;
       qs.push_back(r.q);
@@ -247,26 +306,7 @@ inline void check_path_options(const joint_path_options& opt) {
       furthest = std::max(furthest, wp);
       continue;
     }
-    // Shift the full-turn joints by whole (half, for a symmetric yaw) turns to fit the limits.
-    bool fits = true;
-    for (int i = 0; i < 7 && fits; ++i) {
-      if (hi(i) - lo(i) < 2 * std::numbers::pi) continue;
-      const double per = (i == 6 && opt.symmetric_yaw) ? std::numbers::pi : 2 * std::numbers::pi;
-      double mn = qs[0](i), mx = qs[0](i);
-      for (const vec7& q : qs) {
-        mn = std::min(mn, q(i));
-        mx = std::max(mx, q(i));
-      }
-      const double kmin = std::ceil((lo(i) - mn) / per), kmax = std::floor((hi(i) - mx) / per);
-      if (kmin > kmax) {
-        fits = false;
-        break;
-      }
-      const double kc =
-          std::clamp(std::nearbyint((0.5 * (lo(i) + hi(i)) - 0.5 * (mn + mx)) / per), kmin, kmax);
-      for (vec7& q : qs) q(i) = std::clamp(q(i) + kc * per, lo(i), hi(i));
-    }
-    if (!fits) {
+    if (!detail::fit_full_turn_joints(qs, lo, hi, opt.symmetric_yaw)) {
       furthest = std::max(furthest, waypoint_sample.size() - 1);
       continue;
     }
@@ -287,6 +327,8 @@ inline void check_path_options(const joint_path_options& opt) {
     out.status = ik_status::joint_limits;
     out.failed_waypoint = std::min(furthest, poses.size() - 1);
     if (starts.empty()) out.failed_waypoint = 0;
+    out.exact_solves = solves;
+    out.candidates = starts.size();
     return out;
   }
   // Best margin; with a start configuration, the nearest among those with ≥ half of it.
@@ -307,7 +349,304 @@ inline void check_path_options(const joint_path_options& opt) {
   }
   out = std::move(done[pick].second);
   out.trajectory.waypoints = waypoint_sample;
+  out.exact_solves = solves;
+  out.candidates = starts.size();
   detail::time_from_speeds(out.trajectory, vmax, opt);
+  return out;
+}
+
+/// The fast search of a PA10 joint path through `poses` (`joint_path_algorithm::fast`,
+/// docs/kinematics.md#joint-paths), one start candidate at a time, for callers that choose
+/// among the valid paths themselves (the two-arm clearance of docs/manipulation.md) as well as
+/// for `plan_joint_path`.
+///
+/// - **Start candidates**: the solution of the first pose nearest `opt.start` (the nearest
+///   policy), then the middle of every feasible arm-angle interval of every branch; with a start
+///   they are ordered by joint distance to it, without one by margin (largest first).
+/// - **Tracking** a candidate (`next`): exact closed-form solves (nearest policy, own branch,
+///   as the reference) at nodes at most `max_interpolated_run` samples apart and at every
+///   waypoint; the samples between two nodes are their joint-space interpolation, accepted when
+///   no joint moves more than `max_joint_step` per sample and forward kinematics of every
+///   interpolated sample lies within the interpolation tolerances of its Cartesian sample;
+///   otherwise the run is halved, down to single samples, where the reference's rule applies
+///   (one exact solve per sample, a larger step rejects the candidate). Runs grow again after
+///   every accepted one. The full-turn joints are then shifted as by the reference.
+/// Every returned path is a valid one: continuous, within limits, through every pose exactly,
+/// every sample within the tolerances of the Cartesian path.
+class joint_path_search {
+ public:
+  using vec7 = Eigen::Matrix<double, 7, 1>;
+
+  /// @throws invalid_kinematics for an empty path, a non-rigid pose (names its index),
+  ///   unusable options or a malformed start.
+  joint_path_search(const pa10& arm, std::span<const Eigen::Isometry3d> poses,
+                    const joint_path_options& opt = {})
+      : arm_(&arm), opt_(opt) {
+    if (poses.empty()) detail::raise<invalid_kinematics>("joint path needs at least one pose");
+    detail::check_path_options(opt);
+    if (opt.start) arm.chain().check_joints(*opt.start);
+    for (std::size_t i = 0; i < poses.size(); ++i) detail::check_rigid_pose(poses[i], i);
+    auto sw = detail::sample_path(poses, opt);
+    samples_ = std::move(sw.first);
+    waypoints_ = std::move(sw.second);
+    make_starts();
+  }
+
+  /// The start candidates not yet tracked.
+  [[nodiscard]] std::size_t remaining() const noexcept { return starts_.size() - next_; }
+  /// The largest margin of any start candidate: no path from them has a larger smallest margin.
+  [[nodiscard]] double margin_bound() const noexcept { return margin_bound_; }
+  /// The smallest margin of the untracked candidates' starts, an upper bound of their paths'
+  /// (−∞ when none is left).
+  [[nodiscard]] double next_margin_bound() const noexcept {
+    return next_ < starts_.size() ? starts_[next_].margin
+                                  : -std::numeric_limits<double>::infinity();
+  }
+  /// Closed-form solves so far.
+  [[nodiscard]] std::size_t exact_solves() const noexcept { return solves_; }
+  [[nodiscard]] std::size_t tracked() const noexcept { return next_; }
+
+  /// The next start candidate's path, if it reaches every pose within the limits (`status`
+  /// success, timed, waypoints set); else a failure result naming the furthest waypoint any
+  /// candidate reached. nullopt when every candidate has been tried.
+  [[nodiscard]] std::optional<joint_path_result> next() {
+    while (next_ < starts_.size()) {
+      const vec7 q0 = starts_[next_++].q;
+      const std::size_t k = track(q0);
+      if (k < samples_.size()) {
+        std::size_t wp = 0;
+        while (wp + 1 < waypoints_.size() && waypoints_[wp] < k) ++wp;
+        furthest_ = std::max(furthest_, wp);
+        continue;
+      }
+      if (!detail::fit_full_turn_joints(qs_, arm_->lower_limits(), arm_->upper_limits(),
+                                        opt_.symmetric_yaw)) {
+        furthest_ = std::max(furthest_, waypoints_.size() - 1);
+        continue;
+      }
+      joint_path_result res;
+      res.status = ik_status::success;
+      const srs_ik& ik = arm_->analytic();
+      res.branch = ik.branch_of(qs_[0]);
+      res.yaw_flipped =
+          arm_->forward(qs_[0]).linear().col(0).dot(samples_[0].linear().col(0)) < 0;
+      double m = 1.0;
+      for (const vec7& q : qs_) m = std::min(m, ik.margin(q));
+      res.min_margin = m;
+      res.trajectory.q.assign(qs_.begin(), qs_.end());
+      res.trajectory.waypoints = waypoints_;
+      detail::time_from_speeds(res.trajectory, arm_->max_speeds(), opt_);
+      res.exact_solves = solves_;
+      res.candidates = next_;
+      return res;
+    }
+    return std::nullopt;
+  }
+
+  /// The answer when no candidate gave a path: `unreachable` / `singular` for the first pose,
+  /// else `joint_limits` with the furthest waypoint reached.
+  [[nodiscard]] joint_path_result failure() const {
+    joint_path_result out;
+    out.status = first_status_ != ik_status::success ? first_status_ : ik_status::joint_limits;
+    out.failed_waypoint = starts_.empty() ? 0 : std::min(furthest_, waypoints_.size() - 1);
+    out.exact_solves = solves_;
+    out.candidates = next_;
+    return out;
+  }
+
+ private:
+  struct start {
+    vec7 q;
+    double margin = 0;
+    double key = 0;
+  };
+
+  void make_starts() {
+    const srs_ik& ik = arm_->analytic();
+    const Eigen::Isometry3d& first = samples_[0];
+    if (opt_.start) start_branch_ = ik.branch_of(*opt_.start);
+    if (opt_.start) {
+      srs_ik_options o;
+      o.symmetric_yaw = opt_.symmetric_yaw;
+      o.branch = opt_.branch;
+      const srs_ik_result r = ik.solve(first, *opt_.start, o);
+      ++solves_;
+      if (r.status == ik_status::unreachable || r.status == ik_status::singular) {
+        first_status_ = r.status;
+        return;
+      }
+      if (r.ok()) add(r.q);
+    }
+    const std::size_t per = std::max<std::size_t>(1, opt_.starts_per_interval);
+    for (int b = 0; b < 8; ++b) {
+      const srs_branch br = srs_branch::from_index(b);
+      if (opt_.branch && !(*opt_.branch == br)) continue;
+      for (const arm_angle_interval& iv : ik.feasible_arm_angles(first, br, opt_.symmetric_yaw))
+        for (std::size_t k = 0; k < per; ++k) {
+          srs_ik_options o;
+          o.branch = br;
+          o.arm_angle = iv.lower + (iv.upper - iv.lower) * (static_cast<double>(k) + 0.5) /
+                                       static_cast<double>(per);
+          o.symmetric_yaw = opt_.symmetric_yaw;
+          const srs_ik_result r = ik.solve(first, o);
+          ++solves_;
+          if (r.ok()) add(r.q);
+        }
+    }
+    if (starts_.empty() && !opt_.start) {  // unreachable or singular, or only limits?
+      srs_ik_options o;
+      o.arm_angle = 0.0;
+      first_status_ = ik.solve(first, o).status;
+      if (first_status_ == ik_status::success || first_status_ == ik_status::joint_limits)
+        first_status_ = ik_status::success;
+    }
+    for (const start& s : starts_) margin_bound_ = std::max(margin_bound_, s.margin);
+    std::stable_sort(starts_.begin(), starts_.end(),
+                     [](const start& a, const start& b) { return a.key < b.key; });
+  }
+
+  void add(const vec7& q) {
+    for (const start& s : starts_)
+      if ((s.q - q).cwiseAbs().maxCoeff() < 1e-6) return;
+    const double m = arm_->analytic().margin(q);
+    // with a start: its own branch first (no transit through a singularity), then nearest
+    const double other = opt_.start && !(arm_->analytic().branch_of(q) == start_branch_) ? 1e3 : 0.0;
+    starts_.push_back({q, m, opt_.start ? other + (q - *opt_.start).norm() : -m});
+  }
+
+  // Does FK of q agree with sample k within the tolerances (with the symmetric grip's half turn)?
+  bool agrees(const vec7& q, std::size_t k) const {
+    const Eigen::Isometry3d f = arm_->forward(q);
+    const Eigen::Isometry3d& s = samples_[k];
+    const double tp = opt_.interpolation_tolerance;
+    if ((f.translation() - s.translation()).squaredNorm() > tp * tp) return false;
+    const double d0 = f.linear().col(0).dot(s.linear().col(0));
+    const double d1 = f.linear().col(1).dot(s.linear().col(1));
+    const double d2 = f.linear().col(2).dot(s.linear().col(2));
+    double tr = d0 + d1 + d2;
+    if (opt_.symmetric_yaw) tr = std::max(tr, d2 - d0 - d1);
+    return tr >= min_trace_;
+  }
+
+  // Tracks the samples from q0 into qs_; the first sample not reached (samples_.size() when all).
+  std::size_t track(const vec7& q0) {
+    const srs_ik& ik = arm_->analytic();
+    srs_ik_options o;
+    o.policy = srs_policy::nearest;
+    o.keep_branch = true;
+    o.symmetric_yaw = opt_.symmetric_yaw;
+    o.defer_periodic_limits = true;
+    const std::size_t ns = samples_.size();
+    qs_.resize(ns);
+    qs_[0] = q0;
+    const bool interpolate = opt_.interpolation_tolerance > 0 && opt_.interpolation_rotation_tolerance > 0;
+    min_trace_ = 1 + 2 * std::cos(opt_.interpolation_rotation_tolerance);
+    std::size_t run = interpolate ? std::min<std::size_t>(8, opt_.max_interpolated_run) : 1;
+    std::size_t i = 0, w = 1;
+    while (i + 1 < ns) {
+      while (waypoints_[w] <= i) ++w;
+      std::size_t j = std::min(i + run, waypoints_[w]);
+      for (;;) {
+        const srs_ik_result r = ik.solve(samples_[j], qs_[i], o);
+        ++solves_;
+        const std::size_t n = j - i;
+        bool good = r.ok() && (r.q - qs_[i]).cwiseAbs().maxCoeff() <=
+                                  static_cast<double>(n) * opt_.max_joint_step;
+        if (good && n > 1) {
+          const vec7 dq = r.q - qs_[i];
+          const auto at = [&](std::size_t k) {
+            return vec7(qs_[i] + dq * (static_cast<double>(k - i) / static_cast<double>(n)));
+          };
+          const std::size_t mid = i + n / 2;
+          good = agrees(at(mid), mid);
+          for (std::size_t k = i + 1; good && k < j; ++k)
+            if (k != mid) good = agrees(at(k), k);
+          if (good)
+            for (std::size_t k = i + 1; k < j; ++k) qs_[k] = at(k);
+        }
+        if (good) {
+          qs_[j] = r.q;
+          i = j;
+          if (interpolate) run = std::min(2 * run, opt_.max_interpolated_run);
+          break;
+        }
+        if (n == 1) return j;
+        run = n / 2;
+        j = i + run;
+      }
+    }
+    return ns;
+  }
+
+  const pa10* arm_;
+  joint_path_options opt_;
+  std::vector<Eigen::Isometry3d> samples_;
+  std::vector<std::size_t> waypoints_;
+  std::vector<start> starts_;
+  std::vector<vec7> qs_;
+  std::size_t next_ = 0, solves_ = 0, furthest_ = 0;
+  double margin_bound_ = 0.0;
+  double min_trace_ = 3.0;
+  ik_status first_status_ = ik_status::success;
+  srs_branch start_branch_{};
+};
+
+/// Plans a joint trajectory through `poses` (the hand poses of the robot commands, in order)
+/// for the PA10 model `arm`, by `opt.algorithm`.
+///
+/// `fast` (default; `joint_path_search`): the candidates are tracked in order and the first
+/// path that is good enough is taken — with `opt.start`, the first (nearest the start) whose
+/// smallest margin is at least half the largest margin of any start candidate (a bound of every
+/// path's); without, the first whose margin is at least every untracked candidate's start
+/// margin (the largest). When none qualifies, the reference's rule over the paths found.
+/// `reference`: `plan_joint_path_reference`.
+///
+/// Both: the branch, arm angle and hand-yaw branch are held along the whole path; joints that
+/// turn a full turn or more (PA10 joints 5 and 7) are tracked unwrapped and shifted by whole
+/// turns — half turns for joint 7 with a symmetric grip — so that their excursion fits the
+/// limits; times follow from the speeds.
+///
+/// Cost (fast): a few exact solves per 10 cm of path and one forward kinematics per sample for
+/// the first candidate, typically the only one tracked (docs/manipulation.md#speed).
+/// @throws invalid_kinematics for an empty path, a non-rigid pose (names its index) or
+///   unusable options.
+[[nodiscard]] inline joint_path_result plan_joint_path(const pa10& arm,
+                                                       std::span<const Eigen::Isometry3d> poses,
+                                                       const joint_path_options& opt = {}) {
+  if (opt.algorithm == joint_path_algorithm::reference)
+    return plan_joint_path_reference(arm, poses, opt);
+  joint_path_search search(arm, poses, opt);
+  std::vector<joint_path_result> found;
+  while (auto r = search.next()) {
+    const double m = r->min_margin;
+    if (opt.start ? m >= 0.5 * search.margin_bound() : m >= search.next_margin_bound()) {
+      if (!opt.start)  // the best so far may be an earlier one
+        for (joint_path_result& f : found)
+          if (f.min_margin > r->min_margin) std::swap(f, *r);
+      r->exact_solves = search.exact_solves();
+      return std::move(*r);
+    }
+    found.push_back(std::move(*r));
+  }
+  if (found.empty()) return search.failure();
+  double best_m = -1;
+  for (const auto& f : found) best_m = std::max(best_m, f.min_margin);
+  std::size_t pick = 0;
+  double pick_key = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < found.size(); ++i) {
+    double key = found[i].min_margin;
+    if (opt.start) {
+      if (found[i].min_margin < 0.5 * best_m) continue;
+      key = -(found[i].trajectory.q[0] - *opt.start).norm();
+    }
+    if (key > pick_key) {
+      pick_key = key;
+      pick = i;
+    }
+  }
+  joint_path_result out = std::move(found[pick]);
+  out.exact_solves = search.exact_solves();
+  out.candidates = search.tracked();
   return out;
 }
 
