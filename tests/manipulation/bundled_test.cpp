@@ -14,7 +14,7 @@ void run_demo(const kpo::demonstration& d) {
   const kpo::test::workcell_demo w =
       kpo::test::workcell_scale(d, kpo::bundled_demonstration_options());
   Eigen::VectorXd qm = cell.main.home, qh = cell.helper.home;
-  int under_too_close = 0;
+  int under_too_close = 0, under_clear = 0;
   for (std::size_t i = 0; i < w.pl.steps.size(); ++i) {
     CAPTURE(i + 1);
     kpo::pipeline_options po;
@@ -29,19 +29,18 @@ void run_demo(const kpo::demonstration& d) {
     const kpo::step_plan sp =
         kpo::plan_step_motion(w.pl, static_cast<int>(i + 1), present, fh, cell, qm, qh);
     INFO(sp.failure());
-    REQUIRE(sp.ok());
-    INFO("clearance " << sp.motion.clearance.min_link << " " << sp.motion.clearance.min_hand << " at "
-                      << sp.motion.clearance.where << " action " << sp.motion.clearance.action
-                      << " sample " << sp.motion.clearance.sample);
-    // Over-crossings keep the arms clear; under-crossings bring the forearms within the
-    // capsule model's reach in this workcell (an open problem, docs/manipulation.md): the
-    // check must then say so, naming the links.
-    if (w.pl.steps[i].cross->direction == kpo::level::upper) {
-      CHECK(sp.motion.clearance.ok());
-    } else if (!sp.motion.clearance.ok()) {
-      CHECK_THAT(sp.motion.clearance.where, Catch::StartsWith("main "));
+    const bool under = w.pl.steps[i].cross->direction == kpo::level::lower;
+    // Over-crossings keep the arms clear; an under-crossing either keeps the 2 cm margin
+    // along both trajectories or is reported as arms_too_close, naming the links, and never
+    // executed (the arms then stay where they are).
+    if (under && sp.status == kpo::step_status::arms_too_close) {
+      CHECK_THAT(sp.failure(), Catch::Contains("the arms come within"));
       ++under_too_close;
+      continue;
     }
+    REQUIRE(sp.ok());
+    CHECK(std::min(sp.motion.clearance.min_link, sp.motion.clearance.min_hand) >= 0.02);
+    under_clear += under;
     for (std::size_t a = 0; a < 2; ++a) {
       const kpo::arm_id arm = a == 0 ? kpo::arm_id::main : kpo::arm_id::helper;
       if (sp.motion.hands[a].poses.empty()) continue;
@@ -55,7 +54,7 @@ void run_demo(const kpo::demonstration& d) {
       if (const auto* t = std::get_if<kpo::joint_trajectory>(&a.what))
         (a.arm == kpo::arm_id::main ? qm : qh) = t->q.back();
   }
-  WARN("under-crossing steps whose arms come too close: " << under_too_close);
+  WARN("under-crossing steps: " << under_clear << " clear, " << under_too_close << " arms too close");
 }
 
 }  // namespace

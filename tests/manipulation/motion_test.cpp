@@ -5,6 +5,7 @@
 // clearance of the two arms; execution on backends; named errors.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -58,7 +59,40 @@ void check_motion(const kpo::workcell& cell, const kpo::step_motion& m,
     }
   }
   CHECK(closes == opens);
-  CHECK(m.clearance.ok());
+  CHECK(m.clearance.ok(m.min_clearance));
+}
+
+// The smallest capsule gap along a motion, by brute force over every sample of every action and
+// every pair of capsules (no pruning): the check the planner's clearance must agree with.
+double brute_force_gap(const kpo::workcell& cell, const kpo::step_motion& m) {
+  Eigen::VectorXd qm = cell.main.home, qh = cell.helper.home;
+  double g = std::numeric_limits<double>::infinity();
+  const auto measure = [&] {
+    const auto a = kpo::arm_capsules(cell.main.model, qm), b = kpo::arm_capsules(cell.helper.model, qh);
+    for (const auto& x : a)
+      for (const auto& y : b)
+        g = std::min(g, kpo::segment_distance(x.a, x.b, y.a, y.b) - x.radius - y.radius);
+  };
+  measure();
+  for (const kpo::motion_action& a : m.actions)
+    if (const auto* t = std::get_if<kpo::joint_trajectory>(&a.what))
+      for (const Eigen::VectorXd& q : t->q) {
+        (a.arm == kpo::arm_id::main ? qm : qh) = q;
+        measure();
+      }
+  return g;
+}
+
+// An under-crossing on a random rendered rope.
+kpo::step_plan under_step(const kpo::test::rendered_state& st, const kpo::cross_parameters& c,
+                          const kpo::step_options& so = {}) {
+  const kpo::workcell cell = kpo::default_workcell();
+  const kpo::frame_heights fh{st.frame.image.view(), st.cam, 0.004, 0.004};
+  kpo::plan pl;
+  pl.states.resize(2);
+  pl.steps.push_back({{}, c});
+  return kpo::plan_step_motion(pl, 1, st.rope.truth_kdata, fh, cell, cell.main.home,
+                               cell.helper.home, so);
 }
 }  // namespace
 
@@ -88,22 +122,94 @@ TEST_CASE("plan_motion: properties on random rendered ropes and Cross parameters
       }
       CAPTURE(seed, trial, kpo::to_string(c));
       INFO(sp.failure());
-      if (sp.motion.ok() && !sp.motion.clearance.ok()) {
+      if (sp.status == kpo::step_status::arms_too_close) {
         ++too_close;
-        INFO(sp.motion.clearance.where);
         CHECK(c.direction == kpo::level::lower);  // only two arms can touch
+        CHECK_THAT(sp.failure(), Catch::Contains("the arms come within") &&
+                                     Catch::Contains("less than the 0.020 m margin"));
         continue;
       }
+      REQUIRE(sp.ok());
       check_motion(cell, sp.motion, cell.main.home, cell.helper.home);
+      CHECK(brute_force_gap(cell, sp.motion) >= 0.02);
       ++planned;
       under += c.direction == kpo::level::lower;
     }
   }
   INFO("planned " << planned << ", unreachable " << unreachable << ", arms too close " << too_close);
-  // Over-crossings always plan clear of the helper; under-crossings often bring the forearms
-  // within the capsules' reach (docs/manipulation.md: an open problem), and that is reported.
+  // Over-crossings always plan clear of the helper; under-crossings clear of it where the
+  // crossed segment lets the helper stand off the main arm's path, the others are reported.
   CHECK(planned >= 15);
   CHECK(planned + too_close >= 25);
+}
+
+TEST_CASE("under-crossings: the arms keep the margin along both trajectories, or the step says why",
+          "[manipulation][clearance]") {
+  const kpo::workcell cell = kpo::default_workcell();
+  std::mt19937_64 rng(7);
+  int clear = 0, blocked = 0;
+  for (const std::uint64_t seed : {24u, 27u}) {
+    const kpo::test::rendered_state st = kpo::test::random_state(seed, static_cast<int>(seed % 3));
+    for (int trial = 0; trial < 3; ++trial) {
+      kpo::cross_parameters c = kpo::test::random_cross(rng, kpo::passage_count(st.rope.truth_kdata));
+      c.direction = kpo::level::lower;
+      CAPTURE(seed, trial, kpo::to_string(c));
+      kpo::step_plan sp;
+      try {
+        sp = under_step(st, c);
+      } catch (const kpo::invalid_command&) {
+        continue;
+      }
+      INFO(sp.failure());
+      if (sp.status == kpo::step_status::arms_too_close) {
+        ++blocked;
+        CHECK(!sp.motion.ok());
+        kpo::robot_backend_archetype a{cell.main.home}, b{cell.helper.home};
+        const kpo::execution_result e = kpo::execute_motion(sp.motion, a, b);
+        CHECK(!e.ok);
+        CHECK_THAT(e.message, Catch::StartsWith("not executed: the arms come within"));
+        continue;
+      }
+      REQUIRE(sp.ok());
+      check_motion(cell, sp.motion, cell.main.home, cell.helper.home);
+      const double g = brute_force_gap(cell, sp.motion);
+      CHECK(g >= 0.02);
+      CHECK(std::min(sp.motion.clearance.min_link, sp.motion.clearance.min_hand) == Approx(g));
+      ++clear;
+    }
+  }
+  INFO("clear " << clear << ", blocked " << blocked);
+  CHECK(clear >= 3);
+}
+
+TEST_CASE("regression: an under-crossing whose forearms overlapped by 11 cm now keeps clear",
+          "[manipulation][clearance]") {
+  const kpo::workcell cell = kpo::default_workcell();
+  const kpo::test::rendered_state st = kpo::test::random_state(24, 0);
+  kpo::cross_parameters c;
+  c.terminal = kpo::rope_terminal::start;
+  c.segment = 1;
+  c.position = 0.89;
+  c.direction = kpo::level::lower;
+  c.argument = 52.8;
+  c.length = 0.223;
+  // The old choreography (the helper's grasp by the rule, 0.10 m from C, the elbows nearest the
+  // present joints, no search): the forearms overlap; it is reported and never executed.
+  kpo::step_options old;
+  old.try_helper_grasps = false;
+  old.motion.clearance_search = 0;
+  const kpo::step_plan before = under_step(st, c, old);
+  REQUIRE(before.motion.planned());
+  CHECK(before.status == kpo::step_status::arms_too_close);
+  CHECK(std::min(before.motion.clearance.min_link, before.motion.clearance.min_hand) < -0.05);
+  kpo::robot_backend_archetype a{cell.main.home}, b{cell.helper.home};
+  CHECK(!kpo::execute_motion(before.motion, a, b).ok);
+  // Now: another helper grasp along the crossed segment keeps the margin.
+  const kpo::step_plan after = under_step(st, c);
+  INFO(after.failure());
+  REQUIRE(after.ok());
+  CHECK(brute_force_gap(cell, after.motion) >= 0.02);
+  check_motion(cell, after.motion, cell.main.home, cell.helper.home);
 }
 
 TEST_CASE("cross_commands: the sequences over and under", "[manipulation]") {
@@ -210,9 +316,11 @@ TEST_CASE("clearance: the capsule distance and a collision of the two hands", "[
                                        kpo::grasp_rope{arm_id::main, {{0.6, 0.01, 0.004}, 0}},
                                        kpo::release_rope{arm_id::helper}};
   const kpo::step_motion m = kpo::plan_motion(cell, cmds, cell.main.home, cell.helper.home);
-  REQUIRE(m.ok());
+  REQUIRE(m.planned());
+  CHECK(!m.ok());
   CHECK(!m.clearance.ok());
   CHECK(m.clearance.min_hand < 0);
+  CHECK_THAT(m.failure, Catch::Contains("main hand - helper hand"));
 }
 
 TEST_CASE("execute_motion on two archetype backends", "[manipulation]") {
@@ -221,8 +329,10 @@ TEST_CASE("execute_motion on two archetype backends", "[manipulation]") {
   const kpo::centreline_heights ch{st.rope.centreline.points};
   const kpo::cross_parameters c = kpo::test::end_cross(0.5, 0.2, 90, kpo::level::lower);
   const auto r = kpo::robot_parameters_of(c, st.rope.truth_kdata, ch);
+  kpo::motion_options mo;
+  mo.min_clearance = -1;  // the gripper's answer is what this test is about
   const kpo::step_motion m = kpo::plan_motion(
-      cell, kpo::cross_commands(r, st.rope.truth_kdata, ch), cell.main.home, cell.helper.home);
+      cell, kpo::cross_commands(r, st.rope.truth_kdata, ch), cell.main.home, cell.helper.home, mo);
   REQUIRE(m.ok());
   // The archetype grips nothing: execution stops at the first grasp and names it.
   kpo::robot_backend_archetype a{cell.main.home}, b{cell.helper.home};

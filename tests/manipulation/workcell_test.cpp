@@ -19,34 +19,41 @@ TEST_CASE("default workcell: bases, tools, rest joints", "[manipulation][workcel
     CHECK(t.translation().z() == Approx(0.35));
     CHECK(a->model.chain().within_limits(a->home));
   }
-  CHECK(c.area == kpo::work_area{0.35, 0.85, -0.35, 0.35});
+  CHECK(c.area == kpo::work_area{0.36, 0.84, -0.34, 0.34});
   CHECK(c.rope_length == 0.8);
   CHECK(c.arm(kpo::arm_id::helper).base.translation().x() == 1.2);
   CHECK(kpo::arm_from_string("helper") == kpo::arm_id::helper);
   CHECK_THROWS_WITH(kpo::arm_from_string("left"), Catch::Contains("arm 'left'"));
 }
 
-TEST_CASE("default workcell: how much of the work area both arms reach hand-down",
+TEST_CASE("default workcell: both arms reach every point of the work area hand-down",
           "[manipulation][workcell]") {
   const kpo::workcell c = kpo::default_workcell();
-  const kpo::work_area_reach r = kpo::measure_work_area_reach(c, 0.025);
-  INFO(r.first_failure);
-  // Every cell centre of a 2.5 cm grid is reached by both arms at table and lift height.
-  CHECK(r.both_cells == r.cells());
-  // The work area's far corners themselves lie just beyond full stretch for the arm farther
-  // away: the wrist centre would be 0.931 m from the shoulder, the PA10's upper arm + forearm is
-  // 0.93 m (docs/manipulation.md).
+  const kpo::work_area& a = c.area;
+  // A grid of the whole area, edges and corners included (1.2 cm × 1.7 cm), at the heights the
+  // commands use (table, lift, approach above the lift, the highest arch), four hand yaws.
+  for (int i = 0; i <= 40; ++i)
+    for (int j = 0; j <= 40; ++j) {
+      const double x = a.x_min + (a.x_max - a.x_min) * i / 40.0;
+      const double y = a.y_min + (a.y_max - a.y_min) * j / 40.0;
+      std::vector<kpo::named_point> pts;
+      for (const double z : {0.004, 0.104, 0.154, 0.204})
+        for (const double t : {0.0, 0.785, 1.571, 2.356}) pts.push_back({"work-area point", {x, y, z}, t});
+      for (const kpo::arm_id arm : {kpo::arm_id::main, kpo::arm_id::helper}) {
+        const kpo::reach_report r = kpo::check_reach(c, arm, pts);
+        INFO(r.message);
+        CHECK(r.ok());
+      }
+    }
+  // Regression: the earlier area's far corners lay 1 mm beyond full stretch of the arm farther
+  // away (wrist centre 0.9303 m from the shoulder, upper arm + forearm 0.93 m).
   const std::vector<kpo::named_point> corner{{"corner", {0.85, 0.35, 0.004}, 0.0}};
-  CHECK(!kpo::check_reach(c, kpo::arm_id::main, corner).ok());
+  CHECK_THAT(kpo::check_reach(c, kpo::arm_id::main, corner).message, Catch::EndsWith("unreachable"));
   const std::vector<kpo::named_point> corner2{{"corner", {0.35, -0.35, 0.004}, 0.0}};
   CHECK(!kpo::check_reach(c, kpo::arm_id::helper, corner2).ok());
-  // the region y ∈ [−0.30, 0.30] is reached everywhere by both
-  kpo::workcell inner = c;
-  inner.area.y_min = -0.30;
-  inner.area.y_max = 0.30;
-  const kpo::work_area_reach ri = kpo::measure_work_area_reach(inner, 0.025);
-  INFO(ri.first_failure);
-  CHECK(ri.both_cells == ri.cells());
+  // and the cell-centre measure agrees
+  const kpo::work_area_reach r = kpo::measure_work_area_reach(c, 0.04);
+  CHECK(r.both_cells == r.cells());
 }
 
 TEST_CASE("check_reach names the first point out of reach", "[manipulation][workcell]") {

@@ -33,7 +33,8 @@ struct motion_options {
   bool return_home = true;
   joint_path_options path;  ///< sampling, continuity and speeds of the joint paths
   /// The smallest gap the two arms' capsules may leave between them [m]: a motion that comes
-  /// closer is not `ok()` (docs/manipulation.md#clearance).
+  /// closer is not `ok()` (docs/manipulation.md#clearance). Negative only in tests of other
+  /// parts (it accepts overlapping capsules).
   double min_clearance = 0.02;
   /// When the arms' first paths come closer than `min_clearance`, at most this many other start
   /// candidates of each arm's path are tried (`plan_motion`).
@@ -407,8 +408,8 @@ inline std::string clearance_failure(const clearance_report& c, double margin) {
                                              const Eigen::VectorXd& helper_q,
                                              const motion_options& opt = {},
                                              const capsule_model& capsules = {}) {
-  if (!(opt.min_clearance >= 0) || !std::isfinite(opt.min_clearance))
-    detail::raise<invalid_kinematics>("min_clearance must be a non-negative number");
+  if (!std::isfinite(opt.min_clearance))
+    detail::raise<invalid_kinematics>("min_clearance must be a finite number");
   step_motion out;
   out.commands = std::move(commands);
   out.min_clearance = opt.min_clearance;

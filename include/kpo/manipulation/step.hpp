@@ -115,14 +115,14 @@ inline std::vector<Eigen::Vector3d> hand_trace(const hand_path& h, double step) 
 /// (`no_joint_path`).
 ///
 /// Under-crossings: the helper's grasp H is chosen against the two arms' clearance
-/// (docs/manipulation.md#under-crossings). Candidates are the rule's own H, then H at
-/// `helper_offset_scales` times the offset on either side of C, nearest C first; a candidate is
-/// planned only if its wrist, at the top of the lift, stays 2 × the wrist capsule's radius +
-/// `motion.min_clearance` from every position of the main arm's hand path (both hands point
-/// down, so the wrist centres are as far apart as the tool points: a necessary condition), and
-/// the first whose motion keeps the margin is taken (`plan_motion` also chooses both arms'
-/// redundancy for it). When none does, `status` is `arms_too_close` and `motion` is the
-/// clearest one tried, never to be executed (`execute_motion` refuses it).
+/// (docs/manipulation.md#under-crossings). The rule's own H is planned first; when the arms come
+/// closer than `motion.min_clearance`, H is tried every `helper_step` of arc along the crossed
+/// segment on either side of C (the arch rising with the distance from C, `arch_slope`), each
+/// first screened statically — the helper holding the arch, joints nearest its present ones,
+/// against every third sample of the main arm's path — and the passing ones planned, nearest C
+/// first (at most `max_helper_grasps`); then the nearest with `plan_motion`'s elbow search.
+/// When none keeps the margin, `status` is `arms_too_close` and `motion` is the clearest one
+/// tried, never to be executed (`execute_motion` refuses it).
 /// @throws invalid_command for a step out of range, a step that is not a Cross move, a
 ///   degenerate path or malformed options; invalid_input for a malformed K-data.
 template <HeightSource H, GraspRule GR = thesis_grasp_rule, DestinationRule DR = thesis_destination_rule>

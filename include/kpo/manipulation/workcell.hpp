@@ -35,9 +35,11 @@ enum class arm_id : unsigned char { main, helper };
   detail::raise<invalid_command>("arm '" + s + "' is neither 'main' nor 'helper'");
 }
 
-/// The rectangle of the table where the rope lies (table frame, metres).
+/// The rectangle of the table where the rope lies (table frame, metres). The default is the
+/// default workcell's: every point of it, edges and corners included, is reached hand-down by
+/// both arms from the table to 0.20 m above it (docs/manipulation.md#the-workcell).
 struct work_area {
-  double x_min = 0.35, x_max = 0.85, y_min = -0.35, y_max = 0.35;
+  double x_min = 0.36, x_max = 0.84, y_min = -0.34, y_max = 0.34;
   [[nodiscard]] bool contains(const Eigen::Vector2d& p, double tol = 0.0) const noexcept {
     return p.x() >= x_min - tol && p.x() <= x_max + tol && p.y() >= y_min - tol &&
            p.y() <= y_max + tol;
@@ -106,7 +108,8 @@ using workcell = basic_workcell<pa10>;
 /// The default workcell (docs/manipulation.md): the main PA10-7C at (0, 0, 0) facing +x, the
 /// helper at (1.2, 0, 0) facing −x, both with the parallel gripper whose fingertip centre lies
 /// 0.10 m beyond the flange (tool = Tz(0.10)), resting hand-down 0.35 m above the table at
-/// 0.30 m in front of their bases (clear of each other and of the work area's middle); the work area x ∈ [0.35, 0.85], y ∈ [−0.35, 0.35]; the 0.8 m rope of 8 mm.
+/// 0.30 m in front of their bases (clear of each other and of the work area's middle); the work
+/// area x ∈ [0.36, 0.84], y ∈ [−0.34, 0.34]; the 0.8 m rope of 8 mm.
 [[nodiscard]] inline workcell default_workcell() {
   Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();
   tool.translation() = Eigen::Vector3d(0, 0, 0.10);

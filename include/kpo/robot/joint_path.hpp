@@ -39,7 +39,7 @@ namespace kpo {
   return t;
 }
 
-/// The search of the PA10 overload of `plan_joint_path` (docs/kinematics.md#joint-paths).
+/// The search of the PA10 overload of `plan_joint_path` (docs/manipulation.md#joint-path-search).
 enum class joint_path_algorithm : unsigned char {
   /// Start candidates from the first pose's feasible arm-angle intervals, tried in order
   /// (nearest the start first) with an early exit; each tracked coarse to fine (exact solves
@@ -66,7 +66,7 @@ struct joint_path_options {
   /// The arm's current configuration: among start configurations of similar margin
   /// (≥ half the best), the one nearest to it is taken.
   std::optional<Eigen::VectorXd> start;
-  /// How the PA10 overload of `plan_joint_path` searches (docs/kinematics.md#joint-paths).
+  /// How the PA10 overload of `plan_joint_path` searches (docs/manipulation.md#joint-path-search).
   joint_path_algorithm algorithm = joint_path_algorithm::fast;
   /// `fast` only: a run of samples between two exactly solved ones is filled by joint-space
   /// interpolation when forward kinematics of every filled sample lies within this distance
@@ -356,7 +356,7 @@ inline bool fit_full_turn_joints(std::vector<Eigen::Matrix<double, 7, 1>>& qs,
 }
 
 /// The fast search of a PA10 joint path through `poses` (`joint_path_algorithm::fast`,
-/// docs/kinematics.md#joint-paths), one start candidate at a time, for callers that choose
+/// docs/manipulation.md#joint-path-search), one start candidate at a time, for callers that choose
 /// among the valid paths themselves (the two-arm clearance of docs/manipulation.md) as well as
 /// for `plan_joint_path`.
 ///
