@@ -320,7 +320,7 @@ TEST_CASE("clearance: the capsule distance and a collision of the two hands", "[
   CHECK(!m.ok());
   CHECK(!m.clearance.ok());
   CHECK(m.clearance.min_hand < 0);
-  CHECK_THAT(m.failure, Catch::Contains("main hand - helper hand"));
+  CHECK_THAT(m.failure, Catch::StartsWith("the arms come within -0.1"));
 }
 
 TEST_CASE("execute_motion on two archetype backends", "[manipulation]") {
