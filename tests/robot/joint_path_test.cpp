@@ -3,6 +3,7 @@
 // catches reversals and branch switches; bad input is rejected.
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -271,4 +272,31 @@ TEST_CASE("check_trajectory names limit violations and speed excess", "[robot][j
   CHECK(c.max_speed_ratio == Approx(2.6 / 2.0 / 0.1));
   t.time = {0.0};
   CHECK_THROWS_WITH(kpo::check_trajectory(arm, t), Catch::Contains("2 samples but 1 times"));
+}
+
+TEST_CASE("the fast search and the reference give valid paths; the fast one far cheaper",
+          "[robot][property]") {
+  const kpo::pa10 arm;
+  const auto poses = cross_move({0.45, -0.20}, 150 * deg, {0.55, 0.15}, -120 * deg, 0.02);
+  kpo::joint_path_options ref;
+  ref.algorithm = kpo::joint_path_algorithm::reference;
+  check_smooth(arm, poses, ref);
+  check_smooth(arm, poses);  // fast, the default
+  const kpo::joint_path_result f = kpo::plan_joint_path(arm, poses);
+  const kpo::joint_path_result r = kpo::plan_joint_path(arm, poses, ref);
+  CHECK(f.exact_solves * 5 < r.exact_solves);
+  CHECK(f.min_margin >= 0.5 * r.min_margin);
+  // the interpolated samples lie on the Cartesian path: between consecutive waypoints the hand
+  // stays within 0.5 mm of the straight segment
+  for (std::size_t i = 1; i < poses.size(); ++i) {
+    const Eigen::Vector3d a = poses[i - 1].translation(), b = poses[i].translation();
+    for (std::size_t k = f.trajectory.waypoints[i - 1]; k <= f.trajectory.waypoints[i]; ++k) {
+      const Eigen::Vector3d p = arm.forward(f.trajectory.q[k]).translation();
+      const double s = (b - a).squaredNorm() > 0 ? std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0) : 0.0;
+      CHECK((a + s * (b - a) - p).norm() < 5e-4 + 1e-9);
+    }
+  }
+  kpo::joint_path_options bad;
+  bad.max_interpolated_run = 0;
+  CHECK_THROWS_WITH(kpo::plan_joint_path(arm, poses, bad), Catch::Matchers::Contains("max_interpolated_run"));
 }
