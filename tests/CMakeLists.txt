@@ -16,7 +16,7 @@ target_compile_definitions(kpo_test_paths PRIVATE
   KPO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_link_libraries(kpo_test_paths PRIVATE kpo_dev_flags)
 
-set(KPO_TEST_LAYERS core topology geometry vision planning manipulation robot sim io)
+set(KPO_TEST_LAYERS core topology geometry vision planning manipulation robot execution sim io)
 if(TARGET kpo::mujoco)
   list(APPEND KPO_TEST_LAYERS mujoco)  # tests/mujoco/ exists only with MuJoCo
 endif()

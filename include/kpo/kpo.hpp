@@ -8,4 +8,5 @@
 #include "kpo/vision.hpp"
 #include "kpo/robot.hpp"
 #include "kpo/manipulation.hpp"
+#include "kpo/execution.hpp"
 #include "kpo/sim.hpp"
