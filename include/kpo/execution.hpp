@@ -5,3 +5,5 @@
 #pragma once
 
 #include "kpo/execution/run_record.hpp"
+#include "kpo/execution/replan.hpp"
+#include "kpo/execution/executor.hpp"
