@@ -71,7 +71,7 @@ void rope_alone(benchmark::State& state) {
       chunk * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["min_gap_radii"] = w.run_integrity().min_gap_radii;
 }
-BENCHMARK(rope_alone)->Arg(25)->Arg(32)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond);
+BENCHMARK(rope_alone)->Arg(25)->Arg(32)->Arg(50)->Arg(64)->Arg(100)->Unit(benchmark::kMillisecond);
 
 // The default world: the main arm holds the rope's start end and sweeps it in a 6 cm circle
 // 2 cm above the table (dragging the rest), then the helper swings over the far side.
@@ -114,7 +114,7 @@ void rope_and_arms(benchmark::State& state) {
   state.counters["sim_s_per_cpu_s"] = benchmark::Counter(sim, benchmark::Counter::kIsRate);
   state.counters["min_gap_radii"] = w.run_integrity().min_gap_radii;
 }
-BENCHMARK(rope_and_arms)->Arg(32)->Unit(benchmark::kMillisecond);
+BENCHMARK(rope_and_arms)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
 
 void camera_frame(benchmark::State& state) {
   mujoco_world_config c;
