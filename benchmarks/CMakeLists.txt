@@ -14,7 +14,7 @@ find_library(KPO_GMPXX_LIB gmpxx)
 
 file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 if(NOT TARGET kpo::mujoco)
-  list(FILTER _benches EXCLUDE REGEX "bench_mujoco\\.cpp$")  # the MuJoCo world needs MuJoCo
+  list(FILTER _benches EXCLUDE REGEX "bench_(mujoco|closed_loop)\\.cpp$")  # the MuJoCo world needs MuJoCo
 endif()
 foreach(src IN LISTS _benches)
   get_filename_component(_name ${src} NAME_WE)
@@ -27,6 +27,9 @@ endforeach()
 
 if(TARGET bench_mujoco)
   target_link_libraries(bench_mujoco PRIVATE kpo::mujoco)
+endif()
+if(TARGET bench_closed_loop)  # a success-rate program with its own main (docs/closed-loop.md)
+  target_link_libraries(bench_closed_loop PRIVATE kpo::mujoco)
 endif()
 
 # bench_ik: orocos-KDL's NR_JL and LMA solvers as peers of the closed-form PA10 IK.
