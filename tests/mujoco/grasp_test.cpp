@@ -82,7 +82,7 @@ TEST_CASE("mujoco grasp: an end dragged over the rope at lift height crosses it 
   const auto xs = find_self_crossings(p);
   REQUIRE(xs.size() == 1);
   // The dragged part (the start terminal's) is the earlier passage, and it is on top.
-  CHECK(xs[0].first_chord < 8);
+  CHECK(xs[0].first_chord < p.size() / 4);  // within the start terminal's quarter
   CHECK(xs[0].first_z > xs[0].second_z);
   CAPTURE(w.run_integrity().min_gap_radii, w.run_integrity().length_error,
           w.run_integrity().gap_link_a, w.run_integrity().gap_link_b);
@@ -118,7 +118,7 @@ TEST_CASE(
   const auto p = w.centreline();
   const auto xs = find_self_crossings(p);
   REQUIRE(xs.size() == 1);
-  CHECK(xs[0].first_chord < 8);
+  CHECK(xs[0].first_chord < p.size() / 4);  // within the start terminal's quarter
   CHECK(xs[0].first_z < xs[0].second_z);
   CHECK(w.run_integrity().ok());
   (void)p0;

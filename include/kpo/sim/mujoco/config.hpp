@@ -20,13 +20,20 @@ namespace kpo {
 struct mujoco_rope_config {
   double length = 0.8;      ///< [m]
   double diameter = 0.008;  ///< [m]
-  int links = 32;           ///< capsules (chosen by measurement, docs/simulation.md)
+  /// Capsules: 64 (12.5 mm, about 1.5 diameters) is the coarsest chain that follows the
+  /// crossings of the bundled knots; 32 refuses them (docs/simulation.md, "Rope").
+  int links = 64;
   double mass = 0.032;      ///< whole rope [kg]: 40 g/m
   /// Bending stiffness EI [N·m²]; a ball joint gets the rotational spring EI / link length.
   double bending_stiffness = 2.0e-4;
   /// Rotational damping of a ball joint per unit link length [N·m·s/rad · m]: joint damping is
   /// `bending_damping / link length`, like the spring.
   double bending_damping = 4.0e-6;
+  /// Rotor inertia added to each ball joint [kg·m²] (MuJoCo's armature): keeps the period of
+  /// a short link swinging on its bending spring several time steps long (without it a grasped
+  /// 64-link rope blows up, docs/simulation.md); negligible against the inertia of the rope
+  /// beyond a joint except at the tips.
+  double armature = 1.0e-7;
   double friction = 0.6;  ///< sliding friction with the table and with itself
   /// [s] time constant with which the bending springs' rest shape follows the present shape
   /// (a rope takes a set: fibre friction makes real ropes keep a bend); 0 = purely elastic.
@@ -88,7 +95,7 @@ struct mujoco_world_config {
   /// The world of the workcell `cell`: the arms' kinematics (the PA10 parameters of their
   /// models, whose base and tool are the cell's), starting at their `home` joints, named "main"
   /// and "helper"; the cell's work area; its rope's length and diameter, with as many links as
-  /// keep the default link length (25 mm) and the default mass per length. Everything else
+  /// keep the default link length (12.5 mm) and the default mass per length. Everything else
   /// keeps its default.
   [[nodiscard]] static mujoco_world_config from(const workcell& cell) {
     mujoco_world_config c;
@@ -153,6 +160,7 @@ inline void validate(const mujoco_world_config& c) {
   if (!(std::isfinite(r.bending_damping) && r.bending_damping >= 0))
     bad("rope.bending_damping", "must be >= 0");
   if (!(std::isfinite(r.friction) && r.friction >= 0)) bad("rope.friction", "must be >= 0");
+  if (!(std::isfinite(r.armature) && r.armature >= 0)) bad("rope.armature", "must be >= 0");
   if (!(std::isfinite(r.set_time) && r.set_time >= 0)) bad("rope.set_time", "must be >= 0");
   if (!(std::isfinite(r.drop_height) && r.drop_height >= 0))
     bad("rope.drop_height", "must be >= 0");

@@ -135,7 +135,8 @@ inline void arm_mjcf(std::ostringstream& os, const mujoco_arm_config& a, int own
       num(r.friction) + " 0.005 0.0001\" contype=\"" + std::to_string(rope_bit) +
       "\" conaffinity=\"" + std::to_string(rope_bit | table_bit) + "\" rgba=\"0.8 0.27 0.18 1\"";
   const std::string ball =
-      "type=\"ball\" stiffness=\"" + num(k_spring) + "\" damping=\"" + num(b_damp) + "\"";
+      "type=\"ball\" stiffness=\"" + num(k_spring) + "\" damping=\"" + num(b_damp) +
+      "\" armature=\"" + num(r.armature) + "\"";
   // Root link: centred at its body origin, along +x.
   os << "  <body name=\"rope_" << root << "\" pos=\"0 0 " << num(rad + 0.1) << "\">\n";
   os << "    <freejoint name=\"rope_root\"/>\n";
