@@ -16,7 +16,7 @@ target_compile_definitions(kpo_test_paths PRIVATE
   KPO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_link_libraries(kpo_test_paths PRIVATE kpo_dev_flags)
 
-set(KPO_TEST_LAYERS core topology geometry vision planning manipulation robot sim io)
+set(KPO_TEST_LAYERS core topology geometry vision planning manipulation robot execution sim io)
 if(TARGET kpo::mujoco)
   list(APPEND KPO_TEST_LAYERS mujoco)  # tests/mujoco/ exists only with MuJoCo
 endif()
@@ -65,7 +65,7 @@ if(NOT KPO_SANITIZE)
     if(h MATCHES "opencv" AND NOT TARGET opencv_core)
       continue()
     endif()
-    if(h MATCHES "io/png" AND NOT TARGET kpo::png)
+    if(h MATCHES "io/(png|report_html)" AND NOT TARGET kpo::png)
       continue()
     endif()
     if(h MATCHES "io/json" AND NOT TARGET kpo::json)
