@@ -4,7 +4,7 @@
 // world's camera by your ImageSource and the mujoco_arms by your RobotBackends; keep the rest.
 //
 // Usage: example_50_pa10_pipeline [steps] — executes the first `steps` steps of the plan
-// (default: 1, to keep the test cheap; 3 ties the overhand).
+// (default: 1, with at most two motions, to keep the test cheap; 3 runs the whole overhand).
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
@@ -66,6 +66,7 @@ int main(int argc, char** argv) {
   executor_options opt;
   opt.vision.background = background.view();
   opt.clock = [&] { return world.time(); };
+  if (argc < 2) opt.max_executions = 2;  // the test's run: two motions at most
   const run_record r = execute_plan(pl, camera, camera.camera_model(), main, helper, planner, opt);
 
   for (const executed_step& s : r.steps)
