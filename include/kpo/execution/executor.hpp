@@ -15,12 +15,14 @@
 #include <cmath>
 #include <concepts>
 #include <cstddef>
+#include <cstdio>
 #include <deque>
 #include <functional>
 #include <limits>
 #include <numbers>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -345,7 +347,8 @@ class executor {
   /// Executes `pl` and returns everything that happened. Success: the last observed state's
   /// over-closure is the plan's knot (the frame's reading, not the world's).
   /// @throws invalid_input for an inconsistent plan (`validate_plan`) or a plan without steps.
-  template <ExecutorVisitor V = executor_visitor>
+  template <class V = executor_visitor>
+    requires ExecutorVisitor<std::remove_cvref_t<V>>
   run_record run(const plan& pl, V&& visitor = {}) {
     validate_plan(pl);
     rec_ = run_record{};
@@ -356,6 +359,7 @@ class executor {
       rec_.decisions.push_back({step, std::move(text)});
       visitor.on_decision(rec_.decisions.back());
     };
+    bool complete = false;  // the plan (or a replanned sequence to the knot) was carried out
     const auto finish = [&](bool attempted, std::string msg) {
       rec_.outcome.attempted = attempted;
       rec_.outcome.message = std::move(msg);
@@ -365,7 +369,7 @@ class executor {
           rec_.outcome.final_knot = detail::knot_or_empty(rec_.frames[i].p);
           break;
         }
-      rec_.outcome.success = attempted && !rec_.outcome.target_knot.empty() &&
+      rec_.outcome.success = attempted && complete && !rec_.outcome.target_knot.empty() &&
                              rec_.outcome.final_knot == rec_.outcome.target_knot;
       visitor.on_finished(rec_);
       return rec_;
@@ -396,8 +400,11 @@ class executor {
     }
     for (;;) {
       const observed_frame& now = rec_.frames.back();
-      if (now.vision_error.empty() && detail::knot_or_empty(now.p) == target)
+      if (pending.empty() && cur == pl.steps.size() && now.vision_error.empty() &&
+          detail::knot_or_empty(now.p) == target) {
+        complete = true;
         return finish(true, "the observed over-closure is the demonstrated knot " + target);
+      }
       constexpr std::size_t lost = std::numeric_limits<std::size_t>::max();
       if (cur != lost && cur < pl.steps.size()) anchor = cur + 1;
       const std::size_t step_no = anchor;
@@ -421,7 +428,7 @@ class executor {
         if (!r.found) return finish(true, "replanning found no way: " + r.message);
         pending.assign(r.moves.begin(), r.moves.end());
         skip_current = false;
-        if (pending.empty() && r.resume_at) cur = *r.resume_at;
+        if (pending.empty()) cur = r.resume_at ? *r.resume_at : pl.steps.size();
         continue;
       }
       // The next move: a replanned one, or the plan's step cur+1.
@@ -534,8 +541,8 @@ class executor {
         if (rm) {
           pending.pop_front();
           if (rm->plan_state) cur = *rm->plan_state, pending.clear();
-          else if (pending.empty() && cur != std::numeric_limits<std::size_t>::max())
-            cur = pl.steps.size();  // off the plan: only the knot counts now
+          else if (pending.empty())
+            cur = pl.steps.size();  // the sequence reached the knot itself
         } else {
           ++cur;
         }
@@ -644,7 +651,8 @@ class executor {
 /// Runs the closed loop once: `executor(source, cam, main, helper, planner, options).run(pl,
 /// visitor)`.
 template <ImageSource S, RobotBackend MainB, RobotBackend HelperB, StepPlanner P,
-          ExecutorVisitor V = executor_visitor>
+          class V = executor_visitor>
+  requires ExecutorVisitor<std::remove_cvref_t<V>>
 run_record execute_plan(const plan& pl, S& source, const camera& cam, MainB& main, HelperB& helper,
                         const P& planner, const executor_options& options = {}, V&& visitor = {}) {
   executor<S, MainB, HelperB, P> ex(source, cam, main, helper, planner, options);

@@ -161,8 +161,7 @@ inline std::vector<std::pair<replan_move, pdata>> inverse_cross_moves(const pdat
 }
 
 /// Searches, breadth first from the observed state `observed`, a shortest sequence of
-/// executable moves (legal Cross moves of either terminal over or under any segment but the
-/// terminal's own, with the sign their direction dictates; with `opt.inverse_moves` the
+/// executable moves (legal Cross moves of either terminal over or under any segment, with the sign their direction dictates; with `opt.inverse_moves` the
 /// inverse Cross moves) to a goal: a state of `pl` after `from_state` — the plan's remaining
 /// steps lead on from there — or a state whose over-closure is `target_knot`. Of the goals
 /// found at the shallowest depth the one leaving the fewest plan steps wins. Bounded by
@@ -226,11 +225,7 @@ inline std::vector<std::pair<replan_move, pdata>> inverse_cross_moves(const pdat
       }
       ++out.states;
       std::vector<std::pair<replan_move, pdata>> succ;
-      const int segs = nd.p.size() + 1;
       for (const move& m : legal_moves(nd.p, move_kinds::cross())) {
-        const bool own = (std::holds_alternative<cs_move>(m) && std::get<cs_move>(m).s == 1) ||
-                         (std::holds_alternative<ce_move>(m) && std::get<ce_move>(m).s == segs);
-        if (own) continue;  // a terminal crossing its own segment: a curl, not a Cross move
         pdata q = kpo::apply(nd.p, m);
         succ.push_back({replan_move{m, false, q, std::nullopt}, std::move(q)});
       }
