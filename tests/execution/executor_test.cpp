@@ -103,8 +103,9 @@ TEST_CASE("executor: a world that does what the plan says gives a matched run an
   scripted_source src = source_of(order);
   rig r;
   std::vector<std::string> log;
+  order_visitor hooks(log);  // passed by reference: the caller keeps what it logged
   const run_record rec = execute_plan(pl, src, workcell_view_camera(), r.main, r.helper,
-                                      r.planner, r.opt, order_visitor(log));
+                                      r.planner, r.opt, hooks);
   INFO(rec.outcome.message);
   for (const auto& d : rec.decisions) INFO(d.text);
   for (const auto& s : rec.steps) INFO(s.move + ": " + s.failure);
