@@ -40,9 +40,10 @@ fi
 
 echo "== 5. the PA10-7C arm: grasp pose above the table, hand pointing down"
 "$kpo" pa10 ik --position 0.5 0.2 0.1 --rotation 1 0 0 0 -1 0 0 0 -1
-echo "== 6. the closed loop: both simulated PA10s tie the overhand knot, seeing the rope through a camera"
+echo "== 6. the closed loop: both simulated PA10s try to tie the overhand knot, seeing the rope through a camera"
 rc=0
 "$kpo" demo --knot overhand --out closed_loop || rc=$?
 [[ $rc -eq 2 ]] && echo "   (kpo demo needs MuJoCo: scripts/install-deps.sh installs libmujoco-dev)"
+[[ $rc -eq 1 ]] && echo "   not tied (exit 1): the report and docs/closed-loop.md say which step failed and why"
 [[ $rc -ne 2 ]] && echo "   every frame, path, trajectory and decision: $out/closed_loop/report.html"
 echo "demo done: pictures in $out/"
