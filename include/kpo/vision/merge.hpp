@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <numbers>
 #include <numeric>
 #include <string>
 #include <utility>
@@ -15,6 +16,7 @@
 
 #include "kpo/core/error.hpp"
 #include "kpo/vision/detail/graph_edit.hpp"
+#include "kpo/vision/rope_width.hpp"
 #include "kpo/vision/skeleton_graph.hpp"
 
 namespace kpo {
@@ -184,6 +186,155 @@ inline skeleton_graph collapse(const skeleton_graph& g, union_find& uf,
   }
   detail::dissolve_degree_two(g);
   return g;
+}
+
+
+namespace detail {
+
+// The pixels of segment `k` leaving point `at_from ? from : to`, in order away from it.
+inline std::vector<Eigen::Vector2d> branch_pixels(const skeleton_graph& g, std::size_t k,
+                                                  bool at_from) {
+  const skeleton_segment& s = g.segments[k];
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(s.path.size() + 2);
+  const auto add = [&](const pixel_pos& q) { out.emplace_back(q.x, q.y); };
+  if (at_from) {
+    add(s.from_pixel);
+    for (const auto& q : s.path) add(q);
+    add(s.to_pixel);
+  } else {
+    add(s.to_pixel);
+    for (auto it = s.path.rbegin(); it != s.path.rend(); ++it) add(*it);
+    add(s.from_pixel);
+  }
+  return out;
+}
+
+// The unit direction of a branch (its pixels in order away from its junction): from its first
+// pixel to the mean of its pixels between arc lengths `near` and `far` along it (all of them
+// if it is shorter).
+inline Eigen::Vector2d branch_heading(const std::vector<Eigen::Vector2d>& px, double near,
+                                      double far) {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  int n = 0;
+  double s = 0;
+  for (std::size_t i = 1; i < px.size(); ++i) {
+    s += (px[i] - px[i - 1]).norm();
+    if (s > far) break;
+    if (s >= near) {
+      sum += px[i];
+      ++n;
+    }
+  }
+  const Eigen::Vector2d d = (n > 0 ? Eigen::Vector2d(sum / n) : px.back()) - px.front();
+  return d.norm() > 0 ? Eigen::Vector2d(d.normalized()) : Eigen::Vector2d(1, 0);
+}
+
+}  // namespace detail
+
+/// Stage 7, step 4: the shallow crossings. Where two strands cross at a small angle θ their
+/// overlap is a long thin rhombus (its long diagonal w / sin(θ/2): 3.9 w at 30°, 11.5 w at 10°),
+/// and thinning leaves two Y-junctions (three branches each) joined by a bridge longer than
+/// `merge_points`' fixed bridge length. Such a pair is merged into one crossing when the
+/// geometry is that of an X, not a fixed length:
+///  - the bridge is one rope thick: the median distance to the background over its middle
+///    half is under 0.75 w (the overlap of an X is w / cos(θ/2) across; two strands lying in
+///    contact side by side make a band 2 w across, whose junctions are left alone — the rope is
+///    then rejected by name, never misread);
+///  - at each junction the two other branches leave on opposite sides of the bridge's own
+///    direction there (measured along the bridge, so that curved strands pass), each within 75°
+///    of it (a wedge opening away from the bridge; one branch may run on almost straight);
+///  - the bridge is no longer than the wedges' angle allows: L ≤ 4 w / sin(h) + w, h the mean
+///    half-angle between the bridge and the four outer branches (measured along each branch
+///    between 0.5 w and 3 w from its junction; thinning flares them, so h overestimates θ/2);
+///  - no other segment joins the two junctions (a loop from one of them back to itself may:
+///    the loop of a rope crossing itself), and neither is merged with a third.
+/// `w` is the rope width, `max_bridge` the longest bridge considered (a multiple of w,
+/// `pipeline_options::shallow_merge_distance`), `dist` the mask's distance map.
+/// Complexity O(segments + bridge pixels).
+/// @throws invalid_image if `w` or `max_bridge` is not a positive finite number.
+[[nodiscard]] inline skeleton_graph merge_shallow_crossings(skeleton_graph g,
+                                                            const distance_map& dist, double w,
+                                                            double max_bridge) {
+  if (!(w > 0) || !std::isfinite(w) || !(max_bridge > 0) || !std::isfinite(max_bridge))
+    detail::raise<invalid_image>(
+        "merge_shallow_crossings: the rope width and bridge length must be positive");
+  const std::vector<int> deg = g.degrees();
+  const auto is_y = [&](int p) {
+    return g.points[static_cast<std::size_t>(p)].kind == skeleton_point_kind::junction &&
+           deg[static_cast<std::size_t>(p)] == 3;
+  };
+  std::vector<int> joins(g.points.size(), 0);  // candidate bridges at each point
+  std::vector<char> bridge(g.segments.size(), 0);
+  for (std::size_t k = 0; k < g.segments.size(); ++k) {
+    const auto& s = g.segments[k];
+    if (s.from == s.to || !is_y(s.from) || !is_y(s.to) || s.length > max_bridge ||
+        s.path.size() < 2)
+      continue;
+    // One rope thick along its middle half.
+    std::vector<double> r;
+    for (std::size_t i = s.path.size() / 4; i < s.path.size() - s.path.size() / 4; ++i) {
+      const auto& q = s.path[i];
+      if (q.x >= 0 && q.y >= 0 && q.x < dist.width && q.y < dist.height) r.push_back(dist.at(q.x, q.y));
+    }
+    if (r.empty()) continue;
+    std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
+    if (!(r[r.size() / 2] < 0.75 * w)) continue;
+    // The wedges at both ends.
+    bool ok = true;
+    double half_sum = 0;
+    for (const bool at_from : {true, false}) {
+      const int here = at_from ? s.from : s.to;
+      const int there = at_from ? s.to : s.from;
+      // The bridge's outward direction at this end, measured along the bridge itself (on
+      // curved strands the line between the two junctions is not the bridge's direction).
+      const Eigen::Vector2d b = -detail::branch_heading(detail::branch_pixels(g, k, at_from),
+                                                        0.25 * s.length, 0.5 * s.length);
+      double side[2] = {0, 0};
+      int n = 0;
+      for (std::size_t o = 0; o < g.segments.size() && ok; ++o) {
+        if (o == k) continue;
+        const auto& t = g.segments[o];
+        for (const bool f : {true, false}) {
+          if ((f ? t.from : t.to) != here) continue;
+          if (t.from != t.to && (f ? t.to : t.from) == there) {
+            ok = false;  // a second link between the two: a triangle, not an X
+            break;
+          }
+          const Eigen::Vector2d d = detail::branch_heading(detail::branch_pixels(g, o, f), 0.5 * w, 3 * w);
+          const double c = std::clamp(d.dot(b), -1.0, 1.0);
+          if (c < 0.25 || n >= 2) {
+            ok = false;
+            break;
+          }
+          side[n++] = b.x() * d.y() - b.y() * d.x();
+          half_sum += std::acos(c);
+        }
+      }
+      ok = ok && n == 2 && side[0] * side[1] < 0.02;
+      if (!ok) break;
+    }
+    if (!ok) continue;
+    const double h = std::max(half_sum / 4, 1.0 * std::numbers::pi / 180);
+    if (s.length > 4 * w / std::sin(h) + w) continue;
+    bridge[k] = 1;
+    ++joins[static_cast<std::size_t>(s.from)];
+    ++joins[static_cast<std::size_t>(s.to)];
+  }
+  detail::union_find uf(g.points.size());
+  std::vector<char> removed(g.segments.size(), 0);
+  bool any = false;
+  for (std::size_t k = 0; k < g.segments.size(); ++k) {
+    if (bridge[k] == 0) continue;
+    const auto& s = g.segments[k];
+    if (joins[static_cast<std::size_t>(s.from)] != 1 || joins[static_cast<std::size_t>(s.to)] != 1)
+      continue;  // a chain of Y's: not one X
+    removed[k] = 1;
+    uf.unite(s.from, s.to);
+    any = true;
+  }
+  if (!any) return g;
+  return detail::collapse(g, uf, removed);
 }
 
 }  // namespace kpo

@@ -51,6 +51,9 @@ struct pipeline_options {
   double spur_length = 1.5;
   /// Stage 7: junctions joined by a bridge shorter than this are one crossing.
   double merge_distance = 3.0;
+  /// Stage 7: the longest bridge between two Y-junctions that may still be the X of a shallow
+  /// crossing (`merge_shallow_crossings` decides by geometry; 11.5 w at 10°).
+  double shallow_merge_distance = 14.0;
   reorder_options reorder;    ///< stage 8
   vertical_options vertical;  ///< stage 9
 };
@@ -191,6 +194,7 @@ traced_rope trace_rope_mask(image_u8& mask, const pipeline_options& opt,
     if (h == g) break;
     g = std::move(h);
   }
+  g = merge_shallow_crossings(std::move(g), ws.distance, w, opt.shallow_merge_distance * w);
   vis.on_merged(g);
   traced_rope rope = reorder(g, mask, w, opt.reorder, start_pixel);
   vis.on_rope(rope);

@@ -22,6 +22,7 @@
 #include "kpo/core/error.hpp"
 #include "kpo/geometry/intersect.hpp"
 #include "kpo/vision/image.hpp"
+#include "kpo/vision/merge.hpp"
 #include "kpo/vision/skeleton_graph.hpp"
 
 namespace kpo {
@@ -253,6 +254,50 @@ struct crossing_pairing {
   return pairings[best_k];
 }
 
+/// The point of a branch (pixels away from its point) at arc length `reach` along it, or its
+/// last pixel if it is shorter.
+[[nodiscard]] inline Eigen::Vector2d point_at_arc(const std::vector<Eigen::Vector2d>& px,
+                                                  double reach) {
+  double s = 0;
+  for (std::size_t k = 1; k < px.size(); ++k) {
+    s += (px[k] - px[k - 1]).norm();
+    if (s >= reach) return px[k];
+  }
+  return px.back();
+}
+
+/// The pairing of a long crossing point's branches (`px[b]`: pixels away from the point,
+/// `dir[b]` their directions): each strand runs straight through, so for the right pairing
+/// the chord between the two branches' points at arc `reach` is along both directions. Score:
+/// Σ over the pairs (i, j) of (1 + d_i·d_j) + (1 + d_i·ĉ) + (1 − d_j·ĉ), ĉ the unit chord from
+/// i's point to j's; the smallest wins. At a 10° crossing the wrong pairings are off by 5–10°
+/// in each term, over a chord of more than 10 rope widths.
+[[nodiscard]] inline std::array<int, 4> pair_long_branches(
+    const std::array<std::vector<Eigen::Vector2d>, 4>& px,
+    const std::array<Eigen::Vector2d, 4>& dir, double reach) {
+  std::array<Eigen::Vector2d, 4> far;
+  for (std::size_t b = 0; b < 4; ++b) far[b] = point_at_arc(px[b], reach);
+  static constexpr std::array<std::array<int, 4>, 3> pairings = {
+      {{{1, 0, 3, 2}}, {{2, 3, 0, 1}}, {{3, 2, 1, 0}}}};
+  double best = std::numeric_limits<double>::infinity();
+  std::size_t best_k = 0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    double score = 0;
+    for (std::size_t a = 0; a < 4; ++a) {
+      const auto b = static_cast<std::size_t>(pairings[k][a]);
+      if (b < a) continue;
+      const Eigen::Vector2d chord = far[b] - far[a];
+      const Eigen::Vector2d u = chord.norm() > 0 ? Eigen::Vector2d(chord.normalized()) : dir[b];
+      score += (1 + dir[a].dot(dir[b])) + (1 + dir[a].dot(u)) + (1 - dir[b].dot(u));
+    }
+    if (score < best) {
+      best = score;
+      best_k = k;
+    }
+  }
+  return pairings[best_k];
+}
+
 /// Where the two strands of a paired crossing meet: the intersection of their lines (each
 /// through the mean of its two branches' stretch means, along its through-direction) when the
 /// strands are not too shallow (|sin| > 0.2) and it lies within `w` of the junction's centre
@@ -291,11 +336,30 @@ inline crossing_pairing pair_crossing(const skeleton_graph& g, const std::vector
   crossing_pairing cp;
   const Eigen::Vector2d c = g.points[i].centre;
   std::array<std::vector<Eigen::Vector2d>, 4> px;
+  // A long crossing point (the merged X of a shallow crossing, `merge_shallow_crossings`): its
+  // branches start far from its centre, so each is measured along itself.
+  double extent = 0;
+  for (const auto& q : g.points[i].pixels)
+    extent = std::max(extent, (Eigen::Vector2d(q.x, q.y) - c).norm());
+  const bool long_point = extent > w;
   for (std::size_t b = 0; b < 4; ++b) {
     px[b] = outward(g, ports[b]);
-    cp.dir[b] = branch_direction(px[b], c, opt.direction_near * w, opt.direction_far * w);
+    cp.dir[b] = long_point ? branch_heading(px[b], opt.direction_near * w, 2 * opt.direction_far * w)
+                           : branch_direction(px[b], c, opt.direction_near * w, opt.direction_far * w);
   }
-  cp.partner = pair_branches(cp.dir);
+  cp.partner = long_point ? pair_long_branches(px, cp.dir, 2 * opt.direction_far * w)
+                          : pair_branches(cp.dir);
+  if (long_point) {
+    // Thinning flares the branches where they leave a Y-junction, so a shallow crossing's
+    // branch directions are taken from the centre to each branch's point 4 w beyond its
+    // junction: the two points of a strand lie symmetrically about the crossing, and their chord
+    // is parallel to the strand's tangent there even when it curves (a circular arc's chord is
+    // parallel to the tangent at its middle).
+    for (std::size_t b = 0; b < 4; ++b) {
+      const Eigen::Vector2d d = point_at_arc(px[b], 2 * opt.direction_far * w) - c;
+      if (d.norm() > 0) cp.dir[b] = d.normalized();
+    }
+  }
   // Each strand must run on through: its branches' directions at most max_turn off opposite.
   const double min_cos = -std::cos(opt.max_turn * std::numbers::pi / 180.0);
   for (std::size_t b = 0; b < 4; ++b)
