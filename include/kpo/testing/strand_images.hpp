@@ -293,8 +293,9 @@ inline double clamp_byte(double v) { return std::clamp(v, 0.0, 255.0); }
 
 /// A random rope frame as `cfg` describes, reproducible from `seed`, drawn through `cam`
 /// (orthographic; see `strand_image_camera`). Returns nothing when no layout satisfying the
-/// constraints (inside the image, loops ≥ `min_loop` widths, every crossing ≥ `min_angle` − 1°,
-/// strands apart by ≥ 0.6 widths away from crossings unless `touch`, crossings apart) is found in
+/// constraints (inside the image, loops ≥ `min_loop` widths, every crossing ≥ `min_angle` − 1°
+/// and its strands running on past the overlap before a tip, strands apart by ≥ 0.6 widths away
+/// from crossings unless `touch`, crossings apart) is found in
 /// `max_tries` tries.
 /// @throws invalid_input for a configuration outside its ranges (sizes, widths, angles).
 [[nodiscard]] inline std::optional<strand_image> try_strand_image(const strand_image_config& cfg,
@@ -443,7 +444,13 @@ inline double clamp_byte(double v) { return std::clamp(v, 0.0, 255.0); }
     const auto reach = [&](const xing& x) {  // where the crossing's strands are still close
       return 1.6 * w / std::sin(std::max(x.angle, 1.0) * deg) + 2 * w;
     };
-    for (const auto& x : xs) ok = ok && x.angle >= cfg.min_angle - 1 && x.s2 - x.s1 > 2.5 * w;
+    // Each crossing visible as an X: both strands run on until they are 0.6 widths apart (the
+    // crossing's reach, below) before a tip.
+    for (const auto& x : xs) {
+      const double past = 1.6 * w / std::sin(std::max(x.angle, 1.0) * deg) + 2 * w;
+      ok = ok && x.angle >= cfg.min_angle - 1 && x.s2 - x.s1 > 2.5 * w && x.s1 > past &&
+           s.back() - x.s2 > past;
+    }
     for (std::size_t a = 0; a < xs.size() && ok; ++a)
       for (std::size_t b = 0; b < xs.size() && ok; ++b) {
         if (a == b) continue;
