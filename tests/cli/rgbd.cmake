@@ -1,6 +1,6 @@
 # kpo kdata with an RGB-D camera file and --depth (docs/cli.md, docs/vision.md#rgbd). The files
 # in tests/data/rgbd/ were written by
-#   example_23_rgbd_acceptance --test-data tests/data/rgbd
+#   example_24_rgbd_acceptance --test-data tests/data/rgbd
 # (a 320×240 simulated RGB-D frame of a rope with two crossings, camera tilted 25° at 0.6 m,
 # σ = 2 mm at 1 m, 2 % missing depth; 16-bit millimetre and float metre depth; the table alone;
 # depth noise with no table); the bad_*.json camera files are rgbd_camera.json with one field

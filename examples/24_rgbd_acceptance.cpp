@@ -9,7 +9,7 @@
 // generator's exact ground truth. Exits 0 when at least 99 % of the frames are exact and none
 // crashed (an exception other than kpo::invalid_input).
 //
-//   example_23_rgbd_acceptance [N] [first-seed] [DIR]   (default 6, 2 under ASan;
+//   example_24_rgbd_acceptance [N] [first-seed] [DIR]   (default 6, 2 under ASan;
 //                          docs/vision.md records N = 500). With DIR, the first frame's
 //                          pictures go there: rgbd_oblique.png (colour), rgbd_depth.png,
 //                          rgbd_inliers.png (plane inliers white, other depth grey),
