@@ -22,16 +22,19 @@ struct cubic_bezier {
                                    Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
 
   /// B(t). No range check: t outside [0, 1] extrapolates.
+  template <class = void>
   [[nodiscard]] Eigen::Vector2d point(double t) const noexcept {
     const double s = 1 - t;
     return s * s * s * p[0] + 3 * s * s * t * p[1] + 3 * s * t * t * p[2] + t * t * t * p[3];
   }
   /// B'(t).
+  template <class = void>
   [[nodiscard]] Eigen::Vector2d derivative(double t) const noexcept {
     const double s = 1 - t;
     return 3 * s * s * (p[1] - p[0]) + 6 * s * t * (p[2] - p[1]) + 3 * t * t * (p[3] - p[2]);
   }
   /// B''(t).
+  template <class = void>
   [[nodiscard]] Eigen::Vector2d second_derivative(double t) const noexcept {
     return 6 * (1 - t) * (p[2] - 2 * p[1] + p[0]) + 6 * t * (p[3] - 2 * p[2] + p[1]);
   }
@@ -39,6 +42,7 @@ struct cubic_bezier {
   /// The unit tangent direction at t. Where B'(t) vanishes (a cusp, or coincident control
   /// points at an end) the direction is the limit of the tangent: that of B''(t), then of the
   /// chord p3 − p0; the zero vector only for a curve that is a single point.
+  template <class = void>
   [[nodiscard]] Eigen::Vector2d tangent(double t) const noexcept {
     const double scale = std::max({(p[1] - p[0]).norm(), (p[2] - p[1]).norm(),
                                    (p[3] - p[2]).norm(), 1e-300});
@@ -52,6 +56,7 @@ struct cubic_bezier {
     return Eigen::Vector2d::Zero();
   }
   /// The tangent's angle atan2(ty, tx) at t [rad], in (−π, π]; 0 for a one-point curve.
+  template <class = void>
   [[nodiscard]] double tangent_angle(double t) const noexcept {
     const Eigen::Vector2d u = tangent(t);
     return u.isZero() ? 0.0 : std::atan2(u.y(), u.x());
@@ -59,6 +64,7 @@ struct cubic_bezier {
 
   /// B at n + 1 evenly spaced parameters 0, 1/n, …, 1.
   /// @throws invalid_input if n < 1.
+  template <class = void>
   [[nodiscard]] std::vector<Eigen::Vector2d> sample(int n) const {
     if (n < 1) detail::raise<invalid_input>("cubic_bezier::sample: n = " + std::to_string(n) +
                                             " (need at least 1 interval)");
@@ -68,6 +74,7 @@ struct cubic_bezier {
     return out;
   }
   /// The length of the polyline through `sample(n)` (converges to the arc length from below).
+  template <class = void>
   [[nodiscard]] double length(int n = 64) const {
     double l = 0;
     Eigen::Vector2d prev = p[0];
@@ -83,6 +90,7 @@ struct cubic_bezier {
 
 /// The points of the cubic Bézier b0..b3 at `n` + 1 evenly spaced parameters (`sample`).
 /// @throws invalid_input if n < 1.
+template <class = void>
 [[nodiscard]] inline std::vector<Eigen::Vector2d> bezier_points(const Eigen::Vector2d& b0,
                                                                 const Eigen::Vector2d& b1,
                                                                 const Eigen::Vector2d& b2,
@@ -91,6 +99,7 @@ struct cubic_bezier {
 }
 
 /// The unit vector (cos θ, sin θ).
+template <class = void>
 [[nodiscard]] inline Eigen::Vector2d unit_at(double theta) noexcept {
   return {std::cos(theta), std::sin(theta)};
 }
@@ -111,6 +120,7 @@ struct bezier_path_options {
 /// heading along θ_G and arrives at C heading along θ_C.
 /// @throws invalid_command naming both points if they are not finite or closer than
 ///   `opt.min_distance` (a degenerate path), or for an unusable handle.
+template <class = void>
 [[nodiscard]] inline cubic_bezier thesis_bezier(const Eigen::Vector2d& g, double theta_g,
                                                 const Eigen::Vector2d& c, double theta_c,
                                                 const bezier_path_options& opt = {}) {
@@ -159,6 +169,7 @@ struct via_point {
 /// cusp gives the limiting direction, never NaN).
 /// @throws invalid_input for a fixed parameter outside (0, 1), sections < 1, or a negative or
 ///   non-finite threshold or merge distance.
+template <class = void>
 [[nodiscard]] inline std::vector<via_point> via_points(const cubic_bezier& b,
                                                        const via_point_options& opt = {}) {
   if (opt.sections < 1)

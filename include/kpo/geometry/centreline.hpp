@@ -41,6 +41,7 @@ struct centreline_crossing {
 /// transversal crossing) or a coordinate is not finite.
 /// Complexity: expected O(N + C) with a `uniform_grid`, for N points and C crossings (O(N²)
 /// only if the whole curve sits in a few cells).
+template <class = void>
 [[nodiscard]] inline std::vector<centreline_crossing> find_self_crossings(
     std::span<const Eigen::Vector3d> pts) {
   for (std::size_t i = 0; i < pts.size(); ++i)
@@ -123,6 +124,7 @@ requires std::invocable<ToPixel&, const Eigen::Vector2d&>
 }
 
 /// `kdata_from_centreline` without a camera: pixel positions equal the table positions.
+template <class = void>
 [[nodiscard]] inline kdata kdata_from_centreline(std::span<const Eigen::Vector3d> pts,
                                                  double min_height_gap = 0.0) {
   return kdata_from_centreline(

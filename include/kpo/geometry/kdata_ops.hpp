@@ -9,12 +9,12 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "kpo/core/error.hpp"
+#include "kpo/core/format.hpp"
 #include "kpo/geometry/kdata.hpp"
 #include "kpo/geometry/polyline.hpp"
 
@@ -30,12 +30,11 @@ struct kdata_tolerance {
 };
 
 namespace detail {
+template <class = void>
 inline std::string kfmt(const Eigen::Vector2d& v) {
-  std::ostringstream os;
-  os.precision(9);
-  os << '(' << v.x() << ", " << v.y() << ')';
-  return os.str();
+  return '(' + format_number(v.x(), 9) + ", " + format_number(v.y(), 9) + ')';
 }
+template <class = void>
 inline const char* kind_word(point_kind k) noexcept {
   switch (k) {
     case point_kind::start:
@@ -52,6 +51,7 @@ inline const char* kind_word(point_kind k) noexcept {
 }  // namespace detail
 
 /// n: the number of passages of a K-data (points minus the two terminals; 0 if malformed).
+template <class = void>
 [[nodiscard]] inline int passage_count(const kdata& k) noexcept {
   return k.points.size() >= 2 ? static_cast<int>(k.points.size()) - 2 : 0;
 }
@@ -63,6 +63,7 @@ inline const char* kind_word(point_kind k) noexcept {
 /// and has one unit direction per chain point; every coordinate is finite.
 /// @throws invalid_kdata (an `invalid_input`) naming the first offending point or segment.
 /// Complexity: O(size).
+template <class = void>
 inline void validate_kdata(const kdata& k, const kdata_tolerance& tol = {}) {
   const std::size_t np = k.points.size();
   if (np < 2)
@@ -139,6 +140,10 @@ inline void validate_kdata(const kdata& k, const kdata_tolerance& tol = {}) {
   }
 }
 
+class valid_kdata;
+template <class = void>
+[[nodiscard]] valid_kdata reversed(const valid_kdata& k);
+
 /// K-data known to satisfy `validate_kdata`: the only way to make one is the factory, which
 /// checks once, so the functions that take a `valid_kdata` (`kdata_to_pdata`,
 /// `cross_object_parameters`, planning) do not check again. The K-data counterpart of
@@ -147,11 +152,13 @@ class valid_kdata {
  public:
   /// Validates `k` (`validate_kdata(k, tol)`) and keeps it.
   /// @throws invalid_kdata naming the first offending point or segment. Complexity: O(size).
+  template <class = void>
   [[nodiscard]] static valid_kdata from(kdata k, const kdata_tolerance& tol = {}) {
     validate_kdata(k, tol);
     return valid_kdata(std::move(k));
   }
   /// `from(kdata{points, segments}, tol)`.
+  template <class = void>
   [[nodiscard]] static valid_kdata from_parts(std::vector<kpoint> points,
                                               std::vector<ksegment> segments,
                                               const kdata_tolerance& tol = {}) {
@@ -167,12 +174,14 @@ class valid_kdata {
 
  private:
   explicit valid_kdata(kdata k) noexcept : k_(std::move(k)) {}
+  template <class>
   friend valid_kdata reversed(const valid_kdata& k);
   kdata k_;
 };
 
 /// Segment s (1 ≤ s ≤ n+1) of a K-data: `k.segments[s-1]`.
 /// @throws invalid_input if s is out of range.
+template <class = void>
 [[nodiscard]] inline const ksegment& segment(const kdata& k, int s) {
   if (s < 1 || s > static_cast<int>(k.segments.size()))
     detail::raise<invalid_input>("K-data: segment " + std::to_string(s) + " is not in 1.." +
@@ -181,16 +190,19 @@ class valid_kdata {
 }
 
 /// Length (metres) of a segment's chain: the sum of its chord lengths. Complexity: O(chain).
+template <class = void>
 [[nodiscard]] inline double segment_length(const ksegment& g) noexcept {
   return polyline_length(g.chain);
 }
 
 /// Cumulative arc length at every chain point (`[0] = 0`, back = `segment_length`).
+template <class = void>
 [[nodiscard]] inline std::vector<double> chain_arc_lengths(const ksegment& g) {
   return polyline2(g.chain).arcs();
 }
 
 /// Length (metres) of the whole rope: the sum of the segment lengths. Complexity: O(size).
+template <class = void>
 [[nodiscard]] inline double rope_length(const kdata& k) noexcept {
   double l = 0;
   for (const ksegment& g : k.segments) l += segment_length(g);
@@ -199,6 +211,7 @@ class valid_kdata {
 
 /// Arc length (metres) along the rope from the start terminal to point i (0 ≤ i ≤ n+1).
 /// @throws invalid_input if i is out of range.
+template <class = void>
 [[nodiscard]] inline double arc_length_to_point(const kdata& k, int i) {
   if (i < 0 || i >= static_cast<int>(k.points.size()) || i > static_cast<int>(k.segments.size()))
     detail::raise<invalid_input>("K-data: point " + std::to_string(i) + " is not in 0.." +
@@ -211,6 +224,7 @@ class valid_kdata {
 namespace detail {
 // The chain of a segment as the kernel's polyline (zero-length chords kept, never located),
 // after checking the fraction f.
+template <class = void>
 inline polyline2 chain_polyline(const ksegment& g, double f, const char* what) {
   if (g.chain.empty()) raise<invalid_input>(std::string(what) + ": the segment's chain is empty");
   if (!(f >= 0.0 && f <= 1.0))
@@ -223,6 +237,7 @@ inline polyline2 chain_polyline(const ksegment& g, double f, const char* what) {
 /// The point at arc-length fraction f ∈ [0, 1] of a segment (0 = its start point, 1 = its end
 /// point), linearly interpolated along the chain.
 /// @throws invalid_input if f is not in [0, 1] or the chain is empty. Complexity: O(chain).
+template <class = void>
 [[nodiscard]] inline Eigen::Vector2d point_at_fraction(const ksegment& g, double f) {
   const polyline2 pl = detail::chain_polyline(g, f, "point_at_fraction");
   return pl.at(f * pl.length());
@@ -233,6 +248,7 @@ inline polyline2 chain_polyline(const ksegment& g, double f, const char* what) {
 /// direction). Precondition: the directions are unit vectors (`validate_kdata`).
 /// @throws invalid_input if f is not in [0, 1], the chain is empty, or there are fewer
 /// directions than chain points.
+template <class = void>
 [[nodiscard]] inline Eigen::Vector2d direction_at_fraction(const ksegment& g, double f) {
   const polyline2 pl = detail::chain_polyline(g, f, "direction_at_fraction");
   const auto [i, t] = pl.locate(f * pl.length());
@@ -248,6 +264,7 @@ inline polyline2 chain_polyline(const ksegment& g, double f, const char* what) {
 
 /// The direction at chain point i of a segment (the thesis' direction chain).
 /// @throws invalid_input if i is out of range.
+template <class = void>
 [[nodiscard]] inline const Eigen::Vector2d& direction_at(const ksegment& g, std::size_t i) {
   if (i >= g.direction.size())
     detail::raise<invalid_input>("direction_at: chain point " + std::to_string(i) +
@@ -260,6 +277,7 @@ inline polyline2 chain_polyline(const ksegment& g, double f, const char* what) {
 /// direction (last of segment p) and the outgoing one (first of segment p+1), normalised; the
 /// outgoing one if they cancel. Precondition: `validate_kdata(k)` holds.
 /// @throws invalid_input if p is not a passage index.
+template <class = void>
 [[nodiscard]] inline Eigen::Vector2d passage_direction(const kdata& k, int p) {
   const int n = passage_count(k);
   if (p < 1 || p > n || k.segments.size() != k.points.size() - 1)
@@ -287,6 +305,7 @@ struct segment_projection {
 /// Projects `q` onto a segment's chain (the polyline through its chain points): the nearest
 /// point, with its arc-length position. Ties go to the earliest chord.
 /// @throws invalid_input if the chain is empty. Complexity: O(chain).
+template <class = void>
 [[nodiscard]] inline segment_projection project_onto_segment(const ksegment& g,
                                                              const Eigen::Vector2d& q) {
   if (g.chain.empty())
@@ -307,6 +326,7 @@ struct segment_projection {
 /// and its directions negated. The K-data counterpart of `pdata::reversed()`
 /// (docs/topology.md#reversal): `kdata_to_pdata(reversed(k)) == kdata_to_pdata(k).reversed()`. An
 /// involution. Complexity: O(size).
+template <class = void>
 [[nodiscard]] inline kdata reversed(const kdata& k) {
   kdata r;
   const int n = passage_count(k);
@@ -331,6 +351,7 @@ struct segment_projection {
 /// `reversed` of a valid K-data, valid again without a check: reversal renumbers the points
 /// and partners consistently, swaps the terminals, reverses the chains and negates the (unit)
 /// directions, so every invariant of `validate_kdata` carries over. Complexity: O(size).
+template <class>
 [[nodiscard]] inline valid_kdata reversed(const valid_kdata& k) {
   return valid_kdata(reversed(k.get()));
 }

@@ -21,6 +21,7 @@ namespace kpo {
 /// The sign of a crossing (docs/topology.md#crossing-sign): sign((l_upper × l_lower) · e_z) for the
 /// directions of the upper and lower strands along the tracing direction, e_z towards the viewer.
 /// Returns +1, −1, or 0 when the strands are parallel (|sin| ≤ 1e-9). Complexity: O(1).
+template <class = void>
 [[nodiscard]] inline int crossing_sign(const Eigen::Vector2d& upper,
                                        const Eigen::Vector2d& lower) noexcept {
   const double z = cross2(upper, lower);
@@ -31,6 +32,7 @@ namespace kpo {
 
 namespace detail {
 // The P-data of a K-data that satisfies `validate_kdata` (see `kdata_to_pdata`).
+template <class = void>
 [[nodiscard]] inline pdata kdata_to_pdata_of_valid(const kdata& k) {
   const int n = passage_count(k);
   std::vector<int> sigma(static_cast<std::size_t>(n)), attr(static_cast<std::size_t>(n));
@@ -58,6 +60,7 @@ namespace detail {
 /// passage (`passage_direction`: mean of the direction chains on both sides of the point).
 /// @throws invalid_kdata from `validate_kdata`, or invalid_input naming the two points of a
 /// crossing whose strands are parallel there (no sign). Complexity: O(size).
+template <class = void>
 [[nodiscard]] inline pdata kdata_to_pdata(const kdata& k, const kdata_tolerance& tol = {}) {
   validate_kdata(k, tol);
   return detail::kdata_to_pdata_of_valid(k);
@@ -65,6 +68,7 @@ namespace detail {
 
 /// `kdata_to_pdata` of K-data already validated (no second check).
 /// @throws invalid_input naming the two points of a crossing whose strands are parallel there.
+template <class = void>
 [[nodiscard]] inline pdata kdata_to_pdata(const valid_kdata& k) {
   return detail::kdata_to_pdata_of_valid(k.get());
 }

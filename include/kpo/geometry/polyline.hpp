@@ -29,6 +29,7 @@ struct polyline_location {
 
 /// Length of the polyline through `pts`: the sum of its piece lengths, in order.
 /// Complexity: O(N).
+template <class = void>
 [[nodiscard]] inline double polyline_length(std::span<const Eigen::Vector2d> pts) noexcept {
   double l = 0;
   for (std::size_t i = 1; i < pts.size(); ++i) l += (pts[i] - pts[i - 1]).norm();
@@ -175,6 +176,7 @@ template <int Dim>
   return pl.uniform_points(std::max(1, static_cast<int>(std::ceil(pl.length() / spacing))));
 }
 /// `resample` of a vector of table points.
+template <class = void>
 [[nodiscard]] inline std::vector<Eigen::Vector2d> resample(const std::vector<Eigen::Vector2d>& pts,
                                                            double spacing) {
   return resample<2>(std::span<const Eigen::Vector2d>(pts), spacing);
@@ -187,6 +189,7 @@ template <int Dim>
 /// Memory O(cells + insertions).
 class uniform_grid {
  public:
+  template <class = void>
   uniform_grid(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double cell)
       : lo_(lo), cell_(cell) {
     KPO_ASSERT(cell > 0, "grid cells need a positive size");
@@ -195,19 +198,23 @@ class uniform_grid {
     cells_.resize(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_));
   }
   /// Empties every cell (keeps the layout).
+  template <class = void>
   void clear() {
     for (auto& c : cells_) c.clear();
   }
   /// Puts `item` in the cell of point p.
+  template <class = void>
   void insert(std::size_t item, const Eigen::Vector2d& p) {
     cells_[index(cx(p.x()), cy(p.y()))].push_back(item);
   }
   /// Puts `item` in every cell the box [lo, hi] overlaps.
+  template <class = void>
   void insert(std::size_t item, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
     for (long x = cx(lo.x()); x <= cx(hi.x()); ++x)
       for (long y = cy(lo.y()); y <= cy(hi.y()); ++y) cells_[index(x, y)].push_back(item);
   }
   /// Removes `item`, the last one inserted in the cell of p (points removed newest first).
+  template <class = void>
   void remove_last([[maybe_unused]] std::size_t item, const Eigen::Vector2d& p) {
     auto& c = cells_[index(cx(p.x()), cy(p.y()))];
     KPO_ASSERT(!c.empty() && c.back() == item, "grid removal out of order");
@@ -238,6 +245,7 @@ class uniform_grid {
     if (!(c >= 0)) return 0;  // also NaN
     return c >= static_cast<double>(n - 1) ? n - 1 : static_cast<long>(c);
   }
+  template <class = void>
   [[nodiscard]] std::size_t index(long x, long y) const noexcept {
     return static_cast<std::size_t>(y * nx_ + x);
   }

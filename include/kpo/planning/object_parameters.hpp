@@ -6,10 +6,10 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
-#include <sstream>
 #include <string>
 
 #include "kpo/core/error.hpp"
+#include "kpo/core/format.hpp"
 #include "kpo/geometry/intersect.hpp"
 #include "kpo/geometry/kdata.hpp"
 #include "kpo/geometry/kdata_ops.hpp"
@@ -22,6 +22,7 @@ namespace kpo {
 enum class rope_terminal : std::uint8_t { start = 0, end = 1 };
 
 /// "start" or "end".
+template <class = void>
 [[nodiscard]] inline std::string to_string(rope_terminal t) {
   return t == rope_terminal::start ? "start" : "end";
 }
@@ -52,23 +53,20 @@ struct cross_parameters {
 };
 
 /// "over" for `level::upper`, "under" for `level::lower`.
+template <class = void>
 [[nodiscard]] inline std::string over_under(level v) {
   return v == level::upper ? "over" : "under";
 }
 
 /// One-line text form, e.g. `terminal=end segment=1 position=0.25 direction=under argument=90
 /// length=0.1` (the thesis' Fig. 4.2 example); numbers with 3 decimals (argument with 1).
+template <class = void>
 [[nodiscard]] inline std::string to_string(const cross_parameters& c) {
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(3);
-  os << "terminal=" << to_string(c.terminal) << " segment=" << c.segment
-     << " position=" << c.position << " direction=" << over_under(c.direction);
-  os.precision(1);
-  os << " argument=" << c.argument;
-  os.precision(3);
-  os << " length=" << c.length;
-  return os.str();
+  return "terminal=" + to_string(c.terminal) + " segment=" + std::to_string(c.segment) +
+         " position=" + detail::format_number(c.position, 3, true) +
+         " direction=" + over_under(c.direction) +
+         " argument=" + detail::format_number(c.argument, 1, true) +
+         " length=" + detail::format_number(c.length, 3, true);
 }
 
 /// Options of `cross_object_parameters`.
@@ -100,6 +98,7 @@ struct object_parameter_options {
 /// @throws invalid_input if `after` does not have two passages more than `before`, if
 /// `segment` is not in 1..n+1 of `before`, or if the terminal's passage in `after` is not paired
 /// as such a Cross move pairs it; the message names the passage.
+template <class = void>
 [[nodiscard]] inline cross_parameters cross_object_parameters(
     const valid_kdata& before_k, const valid_kdata& after_k, rope_terminal t, int segment,
     const object_parameter_options& options = {}) {
@@ -153,6 +152,7 @@ struct object_parameter_options {
 /// `cross_object_parameters` of K-data not validated yet: validates both once.
 /// @throws invalid_kdata if either breaks the K-data invariants (`validate_kdata`), or as the
 /// overload on `valid_kdata`.
+template <class = void>
 [[nodiscard]] inline cross_parameters cross_object_parameters(
     const kdata& before, const kdata& after, rope_terminal t, int segment,
     const object_parameter_options& options = {}) {

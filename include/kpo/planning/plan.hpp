@@ -79,6 +79,7 @@ struct knot_summary {
 
 /// The over-closure knot of a rope's state, or nothing if the state is not realisable (no
 /// rope on a table has it, so it has no over-closure). Complexity: that of `invariants_of`.
+template <class = void>
 [[nodiscard]] inline std::optional<knot_summary> over_closure_knot(const pdata& rope) {
   if (!is_realisable(rope)) return std::nullopt;
   const knot_invariants inv = invariants_of(over_closure(rope));
@@ -128,6 +129,7 @@ struct planning_result {
 /// (docs/topology.md#identification-contract): apply(before, m) == after, or apply(after, m) ==
 /// before for an inverse move, with `after` traced from its other end for a reversed one.
 /// Complexity: O(n).
+template <class = void>
 [[nodiscard]] inline bool explains(const identified_move& x, const pdata& before,
                                    const pdata& after) {
   const pdata a = x.reversed ? after.reversed() : after;
@@ -142,6 +144,7 @@ struct planning_result {
 /// (`direction`), parameters in range (position and length in [0, 1], argument in (−180, 180]),
 /// and each state's K-data has as many passages as its P-data.
 /// @throws invalid_input naming the step or state. Complexity: O(total size).
+template <class = void>
 inline void validate_plan(const plan& pl) {
   if (pl.states.empty() && pl.steps.empty()) return;
   if (pl.steps.size() + 1 != pl.states.size())

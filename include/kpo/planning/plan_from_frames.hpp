@@ -56,6 +56,7 @@ template <class K>
 // Which listed Cross move to execute: the only one, or, when both terminals' Cross moves give
 // the same P-data (e.g. the first crossing of a rope, or a crossing between the two terminal
 // segments), the one whose terminal moved farther between the two K-data.
+template <class = void>
 inline std::optional<std::pair<rope_terminal, int>> choose_cross(
     const std::vector<identified_move>& moves, const kdata& before, const kdata& after) {
   std::optional<int> cs, ce;
@@ -91,6 +92,7 @@ inline std::optional<std::pair<rope_terminal, int>> choose_cross(
 /// - the plan's knot is the last state's over-closure knot.
 /// Complexity: O(total K-data size) plus the invariants of the last state.
 /// @throws invalid_kdata naming the frame if a K-data is malformed (`validate_kdata`).
+template <class = void>
 [[nodiscard]] inline planning_result plan_from_kdata(std::span<const kdata> frames,
                                                      const planning_options& options = {}) {
   planning_result out;
@@ -155,6 +157,7 @@ inline std::optional<std::pair<rope_terminal, int>> choose_cross(
 /// `plan_from_kdata`.
 /// @throws invalid_image prefixed with "frame N: " when the vision cannot read frame N (no
 /// rope, two ropes, a junction that is not a crossing …), or as `plan_from_kdata`.
+template <class = void>
 [[nodiscard]] inline planning_result plan_from_frames(std::span<const frame_view> frames,
                                                       const camera& cam,
                                                       const planning_options& options = {}) {

@@ -37,6 +37,7 @@ struct dls_options {
 namespace detail {
 
 /// Pose error (target − current) as (position, rotation vector), both in the reference frame.
+template <class = void>
 inline Eigen::Matrix<double, 6, 1> pose_error(const Eigen::Isometry3d& target,
                                               const Eigen::Isometry3d& current) {
   Eigen::Matrix<double, 6, 1> e;

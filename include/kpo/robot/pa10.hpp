@@ -64,6 +64,7 @@ struct pa10_parameters {
 /// The DH chain of a PA10-7C model.
 /// @throws invalid_kinematics for unusable parameters (non-positive arm lengths, a sign that
 ///   is not ±1, an empty limit range; names the joint).
+template <class = void>
 [[nodiscard]] inline serial_chain<7> pa10_chain(
     const pa10_parameters& p = pa10_parameters::spec()) {
   constexpr double h = std::numbers::pi / 2;
@@ -87,6 +88,7 @@ class pa10 {
   using jacobian_matrix = Eigen::Matrix<double, 6, 7>;
 
   /// @throws invalid_kinematics for unusable parameters (see `pa10_chain`).
+  template <class = void>
   explicit pa10(const pa10_parameters& p = pa10_parameters::spec())
       : params_(p), ik_(pa10_chain(p)) {}
 
@@ -111,8 +113,11 @@ class pa10 {
     return chain().jacobian(q);
   }
   /// Joint limits and speeds.
+  template <class = void>
   [[nodiscard]] joint_vector lower_limits() const { return chain().lower_limits(); }
+  template <class = void>
   [[nodiscard]] joint_vector upper_limits() const { return chain().upper_limits(); }
+  template <class = void>
   [[nodiscard]] joint_vector max_speeds() const { return chain().max_speeds(); }
 
   /// Inverse kinematics continuing `seed` (`srs_policy::nearest`). O(1), no iteration.
@@ -131,6 +136,7 @@ class pa10 {
     return ik_.solve(pose, seed, opt);
   }
   /// Closed-form solve without a seed (maximum margin unless an arm angle is given).
+  template <class = void>
   [[nodiscard]] srs_ik_result solve(const Eigen::Isometry3d& pose,
                                     const srs_ik_options& opt = {}) const {
     return ik_.solve(pose, opt);

@@ -36,6 +36,7 @@ class recording_backend {
  public:
   /// Writes to `out` (which must outlive the backend) as arm `arm`, starting at joints `q0`.
   /// @throws invalid_kinematics if `q0` is empty or not finite.
+  template <class = void>
   recording_backend(std::ostream& out, std::string arm, Eigen::VectorXd q0,
                     double start_tolerance = 1e-6)
       : out_(&out), arm_(std::move(arm)), q_(std::move(q0)), tol_(start_tolerance) {
@@ -48,6 +49,7 @@ class recording_backend {
   [[nodiscard]] const std::string& arm() const noexcept { return arm_; }
   [[nodiscard]] bool closed() const noexcept { return closed_; }
 
+  template <class = void>
   motion_result execute(const joint_trajectory& t) {
     if (std::string why = check(t); !why.empty())
       return {motion_status::rejected, 0.0, "recording backend '" + arm_ + "': " + why};
@@ -64,6 +66,7 @@ class recording_backend {
     return {motion_status::completed, t.time.back(), {}};
   }
 
+  template <class = void>
   gripper_result gripper(gripper_action a) {
     closed_ = a == gripper_action::close;
     *out_ << "{\"arm\":\"" << arm_ << "\",\"seq\":" << seq_ << ",\"kind\":\"gripper\",\"action\":\""
@@ -73,11 +76,13 @@ class recording_backend {
   }
 
  private:
+  template <class = void>
   static std::string num(double v) {
     char b[32];
     std::snprintf(b, sizeof b, "%.17g", v);
     return b;
   }
+  template <class = void>
   std::string check(const joint_trajectory& t) const {
     if (t.q.empty()) return "empty trajectory";
     if (t.time.size() != t.q.size())

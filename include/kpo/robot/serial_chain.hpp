@@ -8,12 +8,12 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "kpo/core/error.hpp"
+#include "kpo/core/format.hpp"
 
 namespace kpo {
 
@@ -45,15 +45,14 @@ struct dh_joint {
 namespace detail {
 
 /// Degrees with a few digits, for error messages ("137.5°").
+template <class = void>
 inline std::string degrees_text(double rad) {
-  std::ostringstream os;
-  os.precision(6);
-  os << rad * 180.0 / std::numbers::pi << "°";
-  return os.str();
+  return format_number(rad * 180.0 / std::numbers::pi, 6) + "°";
 }
 
 /// Throws `invalid_kinematics` unless `t` is a finite rigid transform (orthonormal rotation,
 /// det +1, last row 0 0 0 1) — a base or tool frame.
+template <class = void>
 inline void check_rigid(const Eigen::Isometry3d& t, const char* what) {
   const Eigen::Matrix4d& m = t.matrix();
   if (!m.allFinite()) raise<invalid_kinematics>(std::string(what) + " transform is not finite");

@@ -143,6 +143,7 @@ struct srs_branch_fn {
   std::array<int, 2> g{};
 };
 
+template <class = void>
 inline Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   Eigen::Matrix3d m;
   m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
@@ -176,6 +177,7 @@ class srs_ik {
   static constexpr double success_tolerance = 1e-8;
 
   /// @throws invalid_kinematics if `chain` is not of the S-R-S form above (names the joint).
+  template <class = void>
   explicit srs_ik(serial_chain<7> chain) : chain_(std::move(chain)) {
     constexpr double h = std::numbers::pi / 2;
     const double alpha[7] = {-h, h, -h, h, -h, h, 0.0};
@@ -247,6 +249,7 @@ class srs_ik {
 
   /// Solves for `pose` without a seed (the nearest policy then maximises the margin).
   /// @throws invalid_kinematics if `pose` is not a finite rigid transform.
+  template <class = void>
   [[nodiscard]] srs_ik_result solve(const Eigen::Isometry3d& pose,
                                     const srs_ik_options& opt = {}) const {
     return solve_impl(pose, nullptr, opt);
@@ -255,6 +258,7 @@ class srs_ik {
   /// The feasible arm angles of `branch` for `pose` under the joint limits (empty when the
   /// branch has none, or the pose is unreachable or singular). O(1).
   /// @throws invalid_kinematics if `pose` is not a finite rigid transform.
+  template <class = void>
   [[nodiscard]] std::vector<arm_angle_interval> feasible_arm_angles(
       const Eigen::Isometry3d& pose, srs_branch branch, bool symmetric_yaw = false) const {
     check_pose(pose);
@@ -276,6 +280,7 @@ class srs_ik {
   /// nearest the middle of their ranges, flagged when outside the limits. Empty when the pose
   /// is unreachable or singular.
   /// @throws invalid_kinematics if `pose` is not a finite rigid transform.
+  template <class = void>
   [[nodiscard]] std::vector<srs_solution> solutions(const Eigen::Isometry3d& pose,
                                                     double psi) const {
     check_pose(pose);
@@ -346,6 +351,7 @@ class srs_ik {
   }
 
   // t-intervals (t = g·θ ∈ [0, π]) of joint j's DH range for branch sign g.
+  template <class = void>
   std::array<detail::t_piece, 2> branch_pieces(int j, int g) const {
     std::array<detail::t_piece, 2> out{};
     const double w = th_width_[u(j)];
@@ -363,6 +369,7 @@ class srs_ik {
     return out;
   }
 
+  template <class = void>
   void check_pose(const Eigen::Isometry3d& pose) const {
     const Eigen::Matrix4d& m = pose.matrix();
     if (!m.allFinite()) detail::raise<invalid_kinematics>("target pose is not finite");
@@ -374,6 +381,7 @@ class srs_ik {
 
   // Workspace check and the data shared by both elbows; with `fill_all`, both elbows too and
   // the singular status (else call fill_elbow / finish_analysis as needed).
+  template <class = void>
   detail::srs_pose analyse(const Eigen::Isometry3d& pose, bool fill_all = true) const {
     detail::srs_pose sp;
     Eigen::Matrix3d r07;
@@ -413,6 +421,7 @@ class srs_ik {
   }
 
   // Elbow e (0: θ4 ≥ 0, 1: θ4 < 0): reference shoulder and the As/Bs/Cs, Aw/Bw/Cw matrices.
+  template <class = void>
   void fill_elbow(detail::srs_pose& sp, int e) const {
     if (sp.filled[u(e)]) return;
     sp.filled[u(e)] = true;
@@ -447,6 +456,7 @@ class srs_ik {
   }
 
   // Fills every elbow; the pose is singular when no elbow has an isolated solution.
+  template <class = void>
   void finish_analysis(detail::srs_pose& sp) const {
     bool any = false;
     for (int e = 0; e < sp.elbows; ++e) {
@@ -456,6 +466,7 @@ class srs_ik {
     if (!any) sp.status = ik_status::singular;
   }
 
+  template <class = void>
   static Eigen::Matrix3d r34(double c, double s) {
     Eigen::Matrix3d r;
     r << c, 0, s, s, 0, -c, 0, 1, 0;
@@ -463,6 +474,7 @@ class srs_ik {
   }
 
   // R_0^2(θ1, θ2) = Rz(θ1)·Ry(θ2) for the PA10 twist pattern.
+  template <class = void>
   static Eigen::Matrix3d r02(double c1, double s1, double c2, double s2) {
     Eigen::Matrix3d r;
     r << c1 * c2, -s1, c1 * s2, s1 * c2, c1, s1 * s2, -s2, 0, c2;
@@ -472,6 +484,7 @@ class srs_ik {
   // The shoulder rotation R_0^3 with θ3 = 0 that puts the wrist centre at x_sw (reference
   // plane of the arm angle): θ1 = atan2(y, x), θ2 = atan2(ρ, z) − atan2(k, l) with the elbow
   // offset (k, l) = (d_ew·sinθ4, d_se + d_ew·cosθ4); evaluated without trigonometric calls.
+  template <class = void>
   Eigen::Matrix3d reference_shoulder(const Eigen::Vector3d& xsw, double c4, double s4) const {
     const double len = xsw.norm();
     const double rho_full = std::sqrt(xsw.x() * xsw.x() + xsw.y() * xsw.y());
@@ -491,6 +504,7 @@ class srs_ik {
     return r;
   }
 
+  template <class = void>
   double arm_angle_of(const joint_vector& th) const {
     const Eigen::Matrix3d r02m =
         r02(std::cos(th(0)), std::sin(th(0)), std::cos(th(1)), std::sin(th(1)));
@@ -515,10 +529,12 @@ class srs_ik {
     const double w = detail::wrap_angle(th);
     return (w < 0 && w > -std::numbers::pi) ? -1 : 1;
   }
+  template <class = void>
   static srs_branch branch_of_dh(const joint_vector& th) {
     return {sine_sign(th(1)), sine_sign(th(3)), sine_sign(th(5))};
   }
 
+  template <class = void>
   static detail::srs_branch_fn make_fn(const detail::srs_elbow& el, srs_branch br) {
     detail::srs_branch_fn fn;
     fn.branch = {br.shoulder, el.theta4 < 0 ? -1 : 1, br.wrist};
@@ -542,6 +558,7 @@ class srs_ik {
   static constexpr int cosine_joint[2] = {1, 5};
 
   // Fast θ(ψ) (and dθ/dψ when `dth` is given) from the sinusoids.
+  template <class = void>
   static void theta_fast(const detail::srs_branch_fn& fn, double psi, double* th, double* dth) {
     const double s = std::sin(psi), c = std::cos(psi);
     for (int k = 0; k < 4; ++k) {
@@ -568,6 +585,7 @@ class srs_ik {
   // Accurate θ(ψ): θ2 and θ6 by atan2, θ3 and θ7 from the already chosen θ1, θ2 (θ5, θ6), so
   // that rounding in one angle is compensated by the next and FK(q) matches the pose to
   // machine precision even near the shoulder and wrist singularities.
+  template <class = void>
   static void theta_precise(const detail::srs_branch_fn& fn, const Eigen::Matrix3d& r07, double psi,
                             double* th, double* min_sine = nullptr) {
     const detail::srs_elbow& el = *fn.elbow;
@@ -622,6 +640,7 @@ class srs_ik {
     double q;
     bool odd;  // an odd multiple of the period was added (a flipped yaw when it is π)
   };
+  template <class = void>
   pick_result pick_k(int i, double th, double target, double period, bool ignore_limits,
                      bool& in_limits) const {
     const double qb = sign_[u(i)] * (th - offset_[u(i)]);
@@ -641,6 +660,7 @@ class srs_ik {
     if (in_limits && !ignore_limits) q = std::clamp(q, lower_[u(i)], upper_[u(i)]);
     return {q, k - 2.0 * std::floor(0.5 * k) != 0.0};
   }
+  template <class = void>
   double pick(int i, double th, double target, double period, bool ignore_limits,
               bool& in_limits) const {
     return pick_k(i, th, target, period, ignore_limits, in_limits).q;
@@ -651,6 +671,7 @@ class srs_ik {
   }
 
   // Joints from DH angles; targets are the seed (nearest) or the range centres (margin).
+  template <class = void>
   candidate joints_from(const double* th, const joint_vector* seed, bool symmetric_yaw,
                         bool defer) const {
     candidate c;
@@ -667,6 +688,7 @@ class srs_ik {
     return c;
   }
 
+  template <class = void>
   candidate evaluate(const detail::srs_branch_fn& fn, const detail::srs_pose& sp, double psi,
                      const joint_vector* seed, bool symmetric_yaw, bool defer) const {
     double th[7], min_sine = 1.0;
@@ -680,6 +702,7 @@ class srs_ik {
   }
 
   // Smallest normalised margin of a configuration (θ: DH angles, q: joints).
+  template <class = void>
   double margin_of(const double* th, const joint_vector& q, const srs_branch& br) const {
     double m = 1.0;
     for (int i = 0; i < 7; ++i) {
@@ -702,6 +725,7 @@ class srs_ik {
     return m;
   }
 
+  template <class = void>
   double margin_at(const detail::srs_branch_fn& fn, double psi, bool symmetric_yaw) const {
     double th[7];
     theta_fast(fn, psi, th, nullptr);
@@ -712,6 +736,7 @@ class srs_ik {
 
   // ψ-arcs where a cosine-type joint θ = g·acos(f(ψ)) lies within its limits: f(ψ) =
   // R·sin(ψ + φ) + c must stay in [cos t1, cos t0] for a piece [t0, t1] of the branch's range.
+  template <class = void>
   detail::arc_set cosine_arcs(const detail::sinusoid& f, int g, int j) const {
     detail::arc_set out;
     if (periodic(j)) return detail::arc_set::full();
@@ -738,6 +763,7 @@ class srs_ik {
 
   // Whether the direction v = (x, y) lies on joint j's limit arc [lo, lo + w] (k = 0), or on
   // the arc turned by π (k = 2), by cross products rather than an atan2.
+  template <class = void>
   bool on_limit_arc(int j, int k, double x, double y) const {
     const double c0 = lim_c_[u(j)][u(k)], s0 = lim_s_[u(j)][u(k)];
     const double c1 = lim_c_[u(j)][u(k + 1)], s1 = lim_s_[u(j)][u(k + 1)];
@@ -752,6 +778,7 @@ class srs_ik {
   // a symmetric yaw, θ or θ + π does): breakpoints where θ meets a limit (closed form) and,
   // when the partner cosine-type joint comes within 1e-6 of a singularity, its extrema (where
   // θ may jump); then one test per sub-arc.
+  template <class = void>
   detail::arc_set tangent_arcs(const detail::sinusoid& n, const detail::sinusoid& d,
                                const detail::sinusoid& partner, int j, bool half) const {
     if (th_width_[u(j)] >= (half ? std::numbers::pi : 2 * std::numbers::pi))
@@ -781,6 +808,7 @@ class srs_ik {
     return out;
   }
 
+  template <class = void>
   detail::arc_set feasible(const detail::srs_branch_fn& fn, bool symmetric_yaw) const {
     detail::arc_set acc = cosine_arcs(fn.f[0], fn.g[0], 1);
     if (acc.empty()) return acc;
@@ -804,6 +832,7 @@ class srs_ik {
   struct refined {
     double psi, best_psi, best_d;
   };
+  template <class = void>
   refined refine_nearest(const detail::srs_branch_fn& fn, double psi, double lo, double hi,
                          const joint_vector& seed, bool symmetric_yaw, int steps,
                          bool adaptive = false, const double* th0 = nullptr,
@@ -843,6 +872,7 @@ class srs_ik {
 
   // The precise solution at the refined arm angle, or at the best evaluated one if the last,
   // unevaluated step went out of the limits or away from the seed.
+  template <class = void>
   candidate evaluate_refined(const detail::srs_branch_fn& fn, const detail::srs_pose& sp,
                              const refined& r, const joint_vector& seed, bool symmetric_yaw,
                              bool defer) const {
@@ -855,6 +885,7 @@ class srs_ik {
   }
 
   // Maximum of the margin over one interval: coarse samples, then golden-section search.
+  template <class = void>
   void maximise_margin(const detail::srs_branch_fn& fn, double lo, double hi, bool symmetric_yaw,
                        double& best_psi, double& best_m) const {
     const double width = hi - lo;
@@ -899,6 +930,7 @@ class srs_ik {
     }
   }
 
+  template <class = void>
   srs_ik_result finish(const candidate& c, const detail::srs_branch_fn& fn) const {
     srs_ik_result r;
     r.status = ik_status::success;
@@ -912,6 +944,7 @@ class srs_ik {
     return r;
   }
 
+  template <class = void>
   static double distance2(const joint_vector& a, const joint_vector& b) {
     return (a - b).squaredNorm();
   }
@@ -958,6 +991,7 @@ class srs_ik {
     return buf;
   }
 
+  template <class = void>
   bool elbow_in_limits(const detail::srs_elbow& el) const {
     bool ok4 = false;
     (void)pick(3, el.theta4, center(3), 2 * std::numbers::pi, false, ok4);
@@ -967,6 +1001,7 @@ class srs_ik {
   // A reported success is checked against the pose: FK(q) within `success_tolerance` of the
   // target (with the flange turned by π about its z axis when the yaw is flipped), else
   // `not_converged`.
+  template <class = void>
   srs_ik_result checked(srs_ik_result r, const Eigen::Isometry3d& pose) const {
     if (!r.ok()) return r;
     if (!r.q.allFinite()) return failure(ik_status::not_converged);
@@ -984,6 +1019,7 @@ class srs_ik {
     return r;
   }
 
+  template <class = void>
   srs_ik_result solve_impl(const Eigen::Isometry3d& pose, const joint_vector* seed,
                            const srs_ik_options& opt) const {
     check_pose(pose);
@@ -1013,6 +1049,7 @@ class srs_ik {
   // at the seed's arm angle, refined towards the seed. Refined only when that arm angle is
   // feasible — for a nearby seed (a path) the common case, which ends here. `tried`: whether
   // the seed's branch was refined from the seed's arm angle (the general path need not again).
+  template <class = void>
   std::optional<srs_ik_result> solve_nearest_fast(detail::srs_pose& sp, const seed_info& si,
                                                   const srs_ik_options& opt, bool defer,
                                                   bool& tried) const {
@@ -1036,6 +1073,7 @@ class srs_ik {
     return finish(c, fn);
   }
 
+  template <class = void>
   branch_set candidate_branches(const detail::srs_pose& sp, const seed_info& si,
                                 const srs_ik_options& opt) const {
     branch_set bs;
@@ -1059,6 +1097,7 @@ class srs_ik {
   }
 
   // A requested arm angle: the best branch there (nearest the seed, or the largest margin).
+  template <class = void>
   srs_ik_result solve_at_arm_angle(const detail::srs_pose& sp, const branch_set& bs,
                                    const seed_info& si, double psi, const srs_ik_options& opt,
                                    bool defer) const {
@@ -1081,6 +1120,7 @@ class srs_ik {
   // The nearest policy on one branch's feasible arm angles: the one nearest the seed's, kept
   // `boundary_margin` inside its interval and refined towards the seed; failing that, the
   // interval's middle. Not `in_limits` when neither is (or the branch has no feasible angle).
+  template <class = void>
   candidate nearest_on_arcs(const detail::srs_branch_fn& fn, const detail::srs_pose& sp,
                             const seed_info& si, const srs_ik_options& opt, bool defer) const {
     const bool yaw = opt.symmetric_yaw;
@@ -1099,6 +1139,7 @@ class srs_ik {
   // The nearest policy: the seed's branch, refined from the seed's arm angle (unless the fast
   // path did so) or on its feasible arcs; when it has none (and may be left), the nearest
   // solution of any other branch.
+  template <class = void>
   srs_ik_result solve_nearest(const detail::srs_pose& sp, const branch_set& bs,
                               const seed_info& si, const srs_ik_options& opt, bool defer,
                               bool tried_fast) const {
@@ -1132,6 +1173,7 @@ class srs_ik {
 
   // The maximum-margin policy: the largest margin over every candidate branch and feasible
   // interval.
+  template <class = void>
   srs_ik_result solve_max_margin(const detail::srs_pose& sp, const branch_set& bs,
                                  const srs_ik_options& opt) const {
     const bool yaw = opt.symmetric_yaw;

@@ -40,6 +40,7 @@ enum class demo_step_kind : std::uint8_t {
 };
 
 /// "cross", "R1", "R2" or "idle".
+template <class = void>
 [[nodiscard]] inline std::string to_string(demo_step_kind k) {
   switch (k) {
     case demo_step_kind::cross:
@@ -129,6 +130,7 @@ class demonstration_builder {
   /// first), resampled every half radius; `seed` seeds the random shape draws.
   /// @throws invalid_input if the path leaves the table, crosses itself, bends too tightly or
   /// comes too close to itself for the vision pipeline.
+  template <class = void>
   demonstration_builder(const std::vector<Eigen::Vector2d>& path,
                         const demonstration_options& options, random_seed seed)
       : opt_(options), lim_(limits_of(options)), rng_(seed) {
@@ -145,6 +147,7 @@ class demonstration_builder {
 
   /// A builder starting from a random smooth rope of `options.rope_length` with no crossing,
   /// or nothing if none fits the table.
+  template <class = void>
   [[nodiscard]] static std::optional<demonstration_builder> random_start(
       const demonstration_options& options, random_seed seed) {
     random_engine rng(seed);
@@ -166,6 +169,7 @@ class demonstration_builder {
   /// end (drawn when not given; it sets how much rope goes into the route, e.g. the size of a
   /// loop). False if no route was found.
   /// @throws invalid_input if `segment` is not in 1..n+1 or a parameter is out of range.
+  template <class = void>
   bool cross(rope_terminal t, int segment, double position, level direction, double argument,
              double length, std::optional<double> pivot = std::nullopt) {
     const int n = current().p.size();
@@ -197,6 +201,7 @@ class demonstration_builder {
   /// the parameters follow from the drawing. False if the curve does not cross the rope exactly
   /// once or the result is not readable.
   /// @throws invalid_input for fewer than two waypoints.
+  template <class = void>
   bool lay(rope_terminal t, const std::vector<Eigen::Vector2d>& waypoints, level direction) {
     if (waypoints.size() < 2)
       detail::raise<invalid_input>("demonstration: lay needs at least two waypoints");
@@ -207,6 +212,7 @@ class demonstration_builder {
 
   /// A random Cross move of terminal `t` (tail length in [min_length, max_length]), leaving
   /// both terminal segments at least `reserve` of the rope (default: the options' `reserve`).
+  template <class = void>
   bool random_cross(rope_terminal t, std::optional<double> reserve = std::nullopt) {
     const bool start = t == rope_terminal::start;
     auto r = detail::demo::random_cross_end(oriented(start), lim_, rng_, opt_.tries,
@@ -218,6 +224,7 @@ class demonstration_builder {
   /// (`side` = +1) or the right (−1) of the rope's direction, its first passage (along the
   /// tracing direction) `first`; the rope past the curl slides towards terminal `slide`.
   /// @throws invalid_input if `segment` is not in 1..n+1 or `side` is not ±1.
+  template <class = void>
   bool curl(int segment, double position, int side, level first, rope_terminal slide) {
     const int n = current().p.size();
     check_segment(segment, n);
@@ -235,6 +242,7 @@ class demonstration_builder {
 
   /// A random R1 step sliding towards terminal `slide`, leaving both terminal segments at
   /// least `reserve` of the rope.
+  template <class = void>
   bool random_curl(rope_terminal slide, std::optional<double> reserve = std::nullopt) {
     const bool start = slide == rope_terminal::start;
     auto r =
@@ -246,6 +254,7 @@ class demonstration_builder {
   /// (−1) across the nearest strand there, over it (`tongue = upper`) or under it; the rope past
   /// the tongue slides towards terminal `slide`. False if there is no strand within reach.
   /// @throws invalid_input if `segment` is not in 1..n+1 or `side` is not ±1.
+  template <class = void>
   bool tongue(int segment, double position, int side, level tongue_level, rope_terminal slide) {
     const int n = current().p.size();
     check_segment(segment, n);
@@ -263,6 +272,7 @@ class demonstration_builder {
 
   /// A random R2 step sliding towards terminal `slide`, leaving both terminal segments at
   /// least `reserve` of the rope.
+  template <class = void>
   bool random_tongue(rope_terminal slide, std::optional<double> reserve = std::nullopt) {
     const bool start = slide == rope_terminal::start;
     auto r = detail::demo::random_tongue_end(oriented(start), lim_, rng_, opt_.tries,
@@ -271,6 +281,7 @@ class demonstration_builder {
   }
 
   /// An idle step: terminal `t`'s part moves to a new place without crossing anything.
+  template <class = void>
   bool idle(rope_terminal t) {
     const bool start = t == rope_terminal::start;
     auto r = detail::demo::wiggle_end(oriented(start), lim_, rng_, opt_.tries);
@@ -279,6 +290,7 @@ class demonstration_builder {
 
   /// The terminal with the longer terminal segment, drawn with probability proportional to
   /// the two segments' lengths (random steps use the terminal that has rope to spare).
+  template <class = void>
   [[nodiscard]] rope_terminal pick_terminal() {
     const std::vector<double> b = layout_.breakpoints();
     const double ls = b[1], le = b.back() - b[b.size() - 2];
@@ -289,6 +301,7 @@ class demonstration_builder {
   [[nodiscard]] random_engine& rng() noexcept { return rng_; }
 
   /// The layout limits derived from the options.
+  template <class = void>
   [[nodiscard]] static detail::demo::layout_limits limits_of(const demonstration_options& o) {
     const Eigen::Vector2d a = o.cam.to_table(Eigen::Vector2d(0, 0));
     const Eigen::Vector2d b = o.cam.to_table(Eigen::Vector2d(o.width - 1, o.height - 1));
@@ -301,12 +314,14 @@ class demonstration_builder {
     return std::max(fraction.value_or(opt_.reserve) * layout_.path.length(), lim_.separation);
   }
 
+  template <class = void>
   static void check_segment(int segment, int n) {
     if (segment < 1 || segment > n + 1)
       detail::raise<invalid_input>("demonstration: segment " + std::to_string(segment) +
                                    " is not in 1.." + std::to_string(n + 1));
   }
 
+  template <class = void>
   [[nodiscard]] detail::demo::rope_layout oriented(bool start) const {
     return start ? layout_.reversed() : layout_;
   }
@@ -314,6 +329,7 @@ class demonstration_builder {
   // Maps the construction's ground truth (measured on the end-terminal orientation) back to
   // the rope's own tracing direction: reversal flips positions and the crossed segment's
   // direction, not the terminal's heading towards its tip.
+  template <class = void>
   bool accept_cross(const detail::demo::layout_step& r, bool start) {
     const int n = current().p.size();
     const detail::demo::cross_truth t = *r.cross;
@@ -331,6 +347,7 @@ class demonstration_builder {
     return accept(r, start, demo_step_kind::cross, c);
   }
 
+  template <class = void>
   bool accept(detail::demo::layout_step r, bool start, demo_step_kind kind,
               std::optional<cross_parameters> cross = std::nullopt) {
     detail::demo::rope_layout l = start ? r.after.reversed() : std::move(r.after);
@@ -356,6 +373,7 @@ class demonstration_builder {
   }
 
   // The step's moves must include the move it was built as.
+  template <class = void>
   [[nodiscard]] static bool intended(const demonstration_step& s) {
     for (const identified_move& x : s.moves) {
       if (x.inverse || x.reversed) continue;
@@ -383,6 +401,7 @@ class demonstration_builder {
     return false;
   }
 
+  template <class = void>
   [[nodiscard]] demonstration_state state_of(const detail::demo::rope_layout& l) const {
     const double h = 2 * lim_.radius;
     demonstration_state st;
@@ -394,6 +413,7 @@ class demonstration_builder {
     return st;
   }
 
+  template <class = void>
   void push(detail::demo::rope_layout l) {
     demo_.states.push_back(state_of(l));
     layout_ = std::move(l);
@@ -412,6 +432,7 @@ class demonstration_builder {
 /// standard distributions). When the rope runs out of room before `steps` steps, it starts
 /// again from another random rope.
 /// @throws invalid_input if `steps` < 0, or no demonstration was found in 200 restarts.
+template <class = void>
 [[nodiscard]] inline demonstration random_demonstration(int steps,
                                                         const demonstration_options& options,
                                                         random_seed seed) {
@@ -453,6 +474,7 @@ class demonstration_builder {
 }
 
 /// The 3-D centreline of a demonstration state in the renderer's form.
+template <class = void>
 [[nodiscard]] inline rope_centreline centreline_of(const demonstration& d, std::size_t state) {
   KPO_ASSERT(state < d.states.size(), "state out of range");
   rope_centreline c;
@@ -464,6 +486,7 @@ class demonstration_builder {
 /// Renders every state of a demonstration (RGB + height frames, docs/vision-data.md#frames) with
 /// `renderer`; frame i's sensor noise is drawn from `seed + i`.
 /// @throws invalid_input as `rope_renderer::render`.
+template <class = void>
 [[nodiscard]] inline std::vector<frame> render_demonstration(const demonstration& d,
                                                              const rope_renderer& renderer,
                                                              std::uint64_t seed = 1) {

@@ -31,6 +31,7 @@ namespace detail {
 /// its passage: 1 on the plateau |a| ≤ `plateau`, a C¹ cosine ramp down to 0 at
 /// `plateau + ramp`. A simulated centreline's height is r + 2r·lift (the upper strand rests
 /// on the lower one). Shared by the rope generator and the demonstrations' layouts.
+template <class = void>
 [[nodiscard]] inline double lift_profile(double a, double plateau, double ramp) noexcept {
   a = std::abs(a);
   if (a <= plateau) return 1;

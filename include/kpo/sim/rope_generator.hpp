@@ -78,6 +78,7 @@ namespace detail::synth {
   raise<invalid_input>("rope_generator_config." + field + ": " + why);
 }
 
+template <class = void>
 inline double lift_plateau(double radius, double angle) { return 2.0 * radius / std::sin(angle); }
 
 // The image area the centreline may use, as a convex quadrilateral in table coordinates.
@@ -87,6 +88,7 @@ struct region {
   double orientation = 1;  // sign of the corners' winding
   Eigen::Vector2d lo = Eigen::Vector2d::Zero(), hi = Eigen::Vector2d::Zero();  // bbox
 
+  template <class = void>
   region(const camera& cam, int width, int height, double inset_px) {
     const double x0 = inset_px, y0 = inset_px, x1 = width - 1 - inset_px,
                  y1 = height - 1 - inset_px;
@@ -101,6 +103,7 @@ struct region {
     }
   }
   // Signed distance to the boundary (positive inside) for a convex polygon.
+  template <class = void>
   [[nodiscard]] double depth(const Eigen::Vector2d& p) const {
     double d = std::numeric_limits<double>::infinity();
     for (int i = 0; i < 4; ++i) {
@@ -111,6 +114,7 @@ struct region {
     }
     return d;
   }
+  template <class = void>
   [[nodiscard]] bool inside(const Eigen::Vector2d& p, double inset = 0) const {
     return depth(p) >= inset;
   }
@@ -131,6 +135,7 @@ struct crossing_rec {
 // away. Returns false if the attempt has to be abandoned.
 class rope_walk {
  public:
+  template <class = void>
   rope_walk(const rope_generator_config& cfg, const region& reg, random_engine& r)
       : cfg_(cfg),
         reg_(reg),
@@ -159,6 +164,7 @@ class rope_walk {
     max_len_ = 0.7 * area / clear_;
   }
 
+  template <class = void>
   bool run() {
     reset();
     const std::size_t max_steps = static_cast<std::size_t>(max_len_ / step_) + 10;
@@ -186,8 +192,10 @@ class rope_walk {
   double ramp() const { return ramp_; }
 
  private:
+  template <class = void>
   double arc(std::size_t i) const { return static_cast<double>(i) * step_; }
 
+  template <class = void>
   void reset() {
     p_.clear();
     phi_.clear();
@@ -215,8 +223,10 @@ class rope_walk {
       target_end_ = rng_.uniform(0.7 * min_side_, std::min(2.5 * min_side_, 0.8 * max_len_));
   }
 
+  template <class = void>
   Eigen::Vector2d heading(double phi) const { return {std::cos(phi), std::sin(phi)}; }
 
+  template <class = void>
   bool advance() {
     const std::size_t i = p_.size() - 1;
     const double s = arc(i);
@@ -295,6 +305,7 @@ class rope_walk {
   }
 
   // An earlier chord that the chord (p_i, pn) intersects away from every recorded crossing.
+  template <class = void>
   std::optional<std::size_t> stray_intersection(std::size_t i, const Eigen::Vector2d& pn) const {
     const Eigen::Vector2d a = p_[i];
     const double si = arc(i);
@@ -318,6 +329,7 @@ class rope_walk {
     return hit;
   }
 
+  template <class = void>
   bool explained(double s_now, double s_old) const {
     for (const crossing_rec& x : xs_)
       if (std::abs(s_now - x.s_second) <= x.reach && std::abs(s_old - x.s_first) <= x.reach)
@@ -326,6 +338,7 @@ class rope_walk {
   }
 
   // Tries to turn the approach to point j into a crossing straight ahead.
+  template <class = void>
   bool try_cross(std::size_t i, const Eigen::Vector2d& pn, double phi, double sn, std::size_t j) {
     if (static_cast<int>(xs_.size()) >= cfg_.crossings) return false;
     const Eigen::Vector2d h = heading(phi);
@@ -375,6 +388,7 @@ class rope_walk {
   }
 
   // Back up and steer away from the obstacle (a strand point, or the wall when none).
+  template <class = void>
   bool conflict(std::size_t i, std::optional<std::size_t> obstacle) {
     if (++fails_ > 80) return false;
     const Eigen::Vector2d h = heading(phi_[i]);
@@ -404,6 +418,7 @@ class rope_walk {
   }
 
   // The end point i is far enough from every other strand and from the last passage.
+  template <class = void>
   bool end_ok(std::size_t i) const {
     const double s = arc(i);
     for (const crossing_rec& x : xs_)
@@ -434,6 +449,7 @@ class rope_walk {
 
 /// Checks a generator configuration.
 /// @throws invalid_input naming the field (e.g. "rope_generator_config.rope_radius: …").
+template <class = void>
 inline void validate(const rope_generator_config& c) {
   using detail::synth::bad_config;
   const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
@@ -481,6 +497,7 @@ inline void validate(const rope_generator_config& c) {
 /// Reproducible: the same seed and config give the same rope with every standard library
 /// (`random_engine` seeded with `splitmix64(seed)`, core/random.hpp).
 /// @throws invalid_input for a bad config or image size. Complexity: O(L/r) per attempt.
+template <class = void>
 [[nodiscard]] inline std::optional<generated_rope> try_generate_rope(
     const camera& cam, int width, int height, const rope_generator_config& cfg,
     std::uint64_t seed) {
@@ -588,6 +605,7 @@ inline void validate(const rope_generator_config& c) {
 /// `try_generate_rope`, throwing when it fails.
 /// @throws invalid_input for a bad config, or naming the crossings, rope width and image size
 /// when no rope could be generated within `cfg.max_attempts` attempts.
+template <class = void>
 [[nodiscard]] inline generated_rope generate_rope(const camera& cam, int width, int height,
                                                   const rope_generator_config& cfg,
                                                   std::uint64_t seed) {

@@ -59,6 +59,7 @@ struct render_workspace {
 
 /// Checks a render configuration.
 /// @throws invalid_input naming the field ("render_config.width: …").
+template <class = void>
 inline void validate(const render_config& c) {
   const auto bad = [](const char* f, const std::string& why) {
     detail::raise<invalid_input>(std::string("render_config.") + f + ": " + why);
@@ -100,6 +101,7 @@ inline void validate(const render_config& c) {
 class rope_renderer {
  public:
   /// @throws invalid_input for a bad configuration (see `validate(render_config)`).
+  template <class = void>
   rope_renderer(const camera& cam, const render_config& cfg) : cam_(cam), cfg_(cfg) {
     validate(cfg_);
     light_ = cfg_.light.normalized();
@@ -113,6 +115,7 @@ class rope_renderer {
   /// Renders `rope` with noise and holes drawn from `noise_seed`.
   /// @throws invalid_input if the centreline is empty, not finite, or its radius is not
   /// positive. Complexity: O(pixels + Σ chord footprints).
+  template <class = void>
   [[nodiscard]] rendered_frame render(const rope_centreline& rope, std::uint64_t noise_seed) const {
     rendered_frame out;
     render_workspace ws;
@@ -123,6 +126,7 @@ class rope_renderer {
   /// Like `render(rope, noise_seed)`, but into `out`, reusing its images when they already have
   /// the configured size, and with scratch buffers from `ws`. The result is the same.
   /// @throws invalid_input as the other overload.
+  template <class = void>
   void render(const rope_centreline& rope, std::uint64_t noise_seed, rendered_frame& out,
               render_workspace& ws) const {
     if (rope.points.empty()) detail::raise<invalid_input>("render: the centreline is empty");
@@ -149,6 +153,7 @@ class rope_renderer {
 
   /// The table alone (same texture, noise from `noise_seed`): a background frame for
   /// background subtraction.
+  template <class = void>
   [[nodiscard]] kpo::frame render_background(std::uint64_t noise_seed) const {
     const std::size_t n = pixels();
     std::vector<float> top(n, -1.0f), shade(n, 0.0f);
@@ -158,11 +163,13 @@ class rope_renderer {
   }
 
  private:
+  template <class = void>
   [[nodiscard]] std::size_t pixels() const {
     return static_cast<std::size_t>(cfg_.width) * static_cast<std::size_t>(cfg_.height);
   }
 
   // Two octaves of value noise (lattice values from a hash, smoothstep interpolation).
+  template <class = void>
   void make_texture() {
     tex_.assign(pixels(), 1.0f);
     if (cfg_.table_texture == 0) return;
@@ -239,6 +246,7 @@ class rope_renderer {
     }
   }
 
+  template <class = void>
   void compose(const std::vector<float>& top, const std::vector<float>& shade,
                std::uint64_t noise_seed, rendered_frame& out) const {
     const int w = cfg_.width, h = cfg_.height;
@@ -293,6 +301,7 @@ class rope_renderer {
     }
   }
 
+  template <class = void>
   void add_holes(const rope_centreline& rope, std::uint64_t noise_seed, rendered_frame& out) const {
     if (cfg_.holes == 0) return;
     random_engine rng(splitmix64(noise_seed ^ 0x2545f4914f6cdd1dull));

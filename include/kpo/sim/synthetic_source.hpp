@@ -37,6 +37,7 @@ class synthetic_source {
   using frame_type = kpo::frame;
 
   /// @throws invalid_input for a bad configuration (crossing range, rope or render settings).
+  template <class = void>
   synthetic_source(const camera& cam, const synthetic_source_config& cfg)
       : cam_(cam), cfg_(cfg), renderer_(cam, cfg.render) {
     if (cfg.min_crossings < 0 || cfg.max_crossings < cfg.min_crossings)
@@ -50,6 +51,7 @@ class synthetic_source {
 
   /// The next frame, or nullopt after `frames` frames.
   /// @throws invalid_input if no rope with the drawn crossing count fits (see `generate_rope`).
+  template <class = void>
   std::optional<frame_type> next() {
     if (index_ >= cfg_.frames) return std::nullopt;
     const std::uint64_t base = splitmix64(cfg_.seed ^ (0x632be59bd9b4e019ull * (index_ + 1)));
@@ -65,16 +67,19 @@ class synthetic_source {
 
   /// Ground truth (centreline, crossings, K-data, P-data) of the frame last returned.
   /// Precondition: `next()` has returned a frame.
+  template <class = void>
   [[nodiscard]] const generated_rope& truth() const {
     KPO_ASSERT(truth_.has_value(), "synthetic_source::truth() before the first frame");
     return *truth_;
   }
   /// The last rendered frame with its rope and hole masks. Precondition: as `truth()`.
+  template <class = void>
   [[nodiscard]] const rendered_frame& last_render() const {
     KPO_ASSERT(render_.has_value(), "synthetic_source::last_render() before the first frame");
     return *render_;
   }
   /// An empty-table frame with the same texture (for background subtraction).
+  template <class = void>
   [[nodiscard]] kpo::frame background(std::uint64_t noise_seed = 0) const {
     return renderer_.render_background(noise_seed);
   }

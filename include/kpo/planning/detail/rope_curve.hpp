@@ -3,7 +3,6 @@
 /// arc positions of its points and a fitted direction (internal to the planning layer).
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
@@ -27,6 +26,7 @@ class rope_curve {
  public:
   /// Concatenates the segments' chains. @throws invalid_input if the K-data has no segments,
   /// a segment with an empty chain, or a segment that does not start where the previous ended.
+  template <class = void>
   explicit rope_curve(const kdata& k) {
     if (k.segments.empty() || k.points.size() != k.segments.size() + 1)
       raise<invalid_input>("K-data: " + std::to_string(k.points.size()) + " points and " +
@@ -56,14 +56,17 @@ class rope_curve {
   }
 
   /// The rope's length (sum of the chains' lengths).
+  template <class = void>
   [[nodiscard]] double length() const noexcept { return curve_.length(); }
   /// Arc position of K-data point `i` (0 = start tip, n+1 = end tip).
+  template <class = void>
   [[nodiscard]] double point_arc(int i) const noexcept {
     KPO_ASSERT(i >= 0 && static_cast<std::size_t>(i) < point_arc_.size(), "point out of range");
     return point_arc_[static_cast<std::size_t>(i)];
   }
 
   /// The point at arc position `a`, clamped to [0, length()]. Complexity: O(log N).
+  template <class = void>
   [[nodiscard]] Eigen::Vector2d at(double a) const noexcept { return curve_.at(a); }
 
   /// Unit tracing direction at arc position `a` by a local quadratic fit: the derivative at `a`
@@ -72,10 +75,14 @@ class rope_curve {
   /// (a chord across a bend of changing curvature does not), and skipping the core ignores the
   /// kink a thinned crossing leaves in a vision chain. Falls back to the chord when fewer than
   /// three vertices qualify. Complexity: O(vertices within w).
+  template <class = void>
   [[nodiscard]] Eigen::Vector2d fitted_direction(double a, double w, double core) const noexcept {
-    // Normal equations of x(s) = c0 + c1·s + c2·s² (s = arc − a), both coordinates at once.
-    Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
-    Eigen::Matrix<double, 3, 2> rhs = Eigen::Matrix<double, 3, 2>::Zero();
+    // Normal equations M·c = R of x(u) = c0 + c1·u + c2·u² (u = (arc − a)/w: conditioned),
+    // both coordinates at once. M is symmetric positive definite once three distinct u are in
+    // (arc positions increase strictly), so c1 = row 1 of M⁻¹ R = (C01, C11, C12)·R / det M
+    // with the cofactors C of M: a closed form, no Eigen decomposition (docs/compile-cost.md).
+    double m00 = 0, m01 = 0, m02 = 0, m12 = 0, m22 = 0;  // m11 = m02
+    Eigen::Vector2d r0 = Eigen::Vector2d::Zero(), r1 = r0, r2 = r0;
     int used = 0;
     const auto& arc_ = curve_.arcs();
     const auto& pts_ = curve_.points();
@@ -83,23 +90,34 @@ class rope_curve {
     for (auto i = static_cast<std::size_t>(lo); i < arc_.size() && arc_[i] <= a + w; ++i) {
       const double t = arc_[i] - a;
       if (std::abs(t) < core) continue;
-      const Eigen::Vector3d v(1, t, t * t);
-      m += v * v.transpose();
-      rhs += v * pts_[i].transpose();
+      const double u = t / w, u2 = u * u;
+      m00 += 1;
+      m01 += u;
+      m02 += u2;
+      m12 += u2 * u;
+      m22 += u2 * u2;
+      r0 += pts_[i];
+      r1 += u * pts_[i];
+      r2 += u2 * pts_[i];
       ++used;
     }
     if (used >= 4) {
-      const Eigen::Matrix3d scale = Eigen::Vector3d(1, 1 / w, 1 / (w * w)).asDiagonal();
-      const Eigen::Matrix3d ms = scale * m * scale;  // conditioned: s in units of w
-      const Eigen::Matrix<double, 3, 2> sol = scale * ms.ldlt().solve(scale * rhs);
-      const Eigen::Vector2d d = sol.row(1).transpose();
-      if (d.allFinite() && d.norm() > 0) return d.normalized();
+      const double m11 = m02;
+      const double c00 = m11 * m22 - m12 * m12, c01 = m02 * m12 - m01 * m22,
+                   c02 = m01 * m12 - m02 * m11, c11 = m00 * m22 - m02 * m02,
+                   c12 = m01 * m02 - m00 * m12;
+      const double det = m00 * c00 + m01 * c01 + m02 * c02;
+      if (det > 0) {
+        const Eigen::Vector2d d = (c01 * r0 + c11 * r1 + c12 * r2) / det;
+        if (d.allFinite() && d.norm() > 0) return d.normalized();
+      }
     }
     return direction(a, w);
   }
 
   /// Unit tracing direction at arc position `a`: the chord from `a − w` to `a + w` (clamped to
   /// the rope, `polyline2::chord_direction`). Zero if the rope is a point.
+  template <class = void>
   [[nodiscard]] Eigen::Vector2d direction(double a, double w) const noexcept {
     return curve_.chord_direction(a, w);
   }

@@ -29,6 +29,7 @@ struct layout_passage {
 };
 
 /// The passages of `l` sorted along the rope.
+template <class = void>
 [[nodiscard]] inline std::vector<layout_passage> passages_of(const rope_layout& l) {
   std::vector<layout_passage> ps;
   for (std::size_t c = 0; c < l.crossings.size(); ++c) {
@@ -44,6 +45,7 @@ struct layout_passage {
 
 /// The crossing signs of `l`, by crossing index: sign((l_upper × l_lower) · e_z)
 /// (docs/topology.md#crossing-sign).
+template <class = void>
 [[nodiscard]] inline std::vector<int> crossing_signs(const rope_layout& l, double h) {
   std::vector<int> s;
   for (const auto& c : l.crossings)
@@ -52,6 +54,7 @@ struct layout_passage {
 }
 
 /// The exact P-data of a layout (docs/topology.md#p-data).
+template <class = void>
 [[nodiscard]] inline pdata layout_pdata(const rope_layout& l, double h) {
   const auto ps = passages_of(l);
   const auto signs = crossing_signs(l, h);
@@ -82,6 +85,7 @@ template <class ToPixel>
 /// The height of the rope's centre above the table at every vertex: the radius, plus a lift of
 /// two radii on the upper strand around each crossing (a plateau over the lower strand's width,
 /// then a cosine ramp), so the upper strand rests on the lower one.
+template <class = void>
 [[nodiscard]] inline std::vector<double> layout_heights(const rope_layout& l, double radius,
                                                         double sin_min_angle) {
   const double plateau = 1.5 * radius / sin_min_angle;
@@ -95,6 +99,7 @@ template <class ToPixel>
 }
 
 /// The 3-D centreline of a layout (table frame, metres, z up).
+template <class = void>
 [[nodiscard]] inline std::vector<Eigen::Vector3d> layout_centreline(const rope_layout& l,
                                                                     double radius,
                                                                     double sin_min_angle) {

@@ -22,6 +22,7 @@ namespace kpo::detail::demo {
 /// (a J, U, C or S shape), or one time in four a hairpin (two legs side by side), from a
 /// random heading, centred on the table with a random offset,
 /// kept if it fits in 85% of the table and passes `check_layout`.
+template <class = void>
 [[nodiscard]] inline std::optional<rope_layout> random_rope(double length, const layout_limits& lim,
                                                             random_engine& rng, int tries) {
   const Eigen::Vector2d mid = 0.5 * (lim.table_min + lim.table_max);

@@ -23,11 +23,13 @@
 namespace kpo::detail::demo {
 
 /// `v` turned counter-clockwise by `rad`.
+template <class = void>
 [[nodiscard]] inline Eigen::Vector2d rotated(const Eigen::Vector2d& v, double rad) noexcept {
   const double c = std::cos(rad), s = std::sin(rad);
   return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
 }
 /// An angle in degrees wrapped into (−180, 180].
+template <class = void>
 [[nodiscard]] inline double wrap_degrees(double deg) noexcept {
   deg = std::fmod(deg, 360.0);
   if (deg <= -180.0) deg += 360.0;
@@ -37,6 +39,7 @@ namespace kpo::detail::demo {
 
 /// A layout's centreline through `pts`: the kernel's polyline with exact repeats dropped.
 /// Precondition: at least one point.
+template <class = void>
 [[nodiscard]] inline polyline2 path_through(const std::vector<Eigen::Vector2d>& pts) {
   KPO_ASSERT(!pts.empty(), "a polyline needs a vertex");
   return polyline2::without_repeats(pts);
@@ -44,6 +47,7 @@ namespace kpo::detail::demo {
 
 /// Unit tangent of a layout's centreline at s from the chord s − h … s + h (clamped), or the
 /// x axis where the chord vanishes.
+template <class = void>
 [[nodiscard]] inline Eigen::Vector2d tangent(const polyline2& path, double s, double h) noexcept {
   const Eigen::Vector2d d = path.chord_direction(s, h);
   return d.norm() > 0 ? d : Eigen::Vector2d(1, 0);
@@ -67,6 +71,7 @@ struct intersection {
 /// Every proper intersection of non-adjacent pieces of `pl` (`self_crossings` with grid cells
 /// of the given size; collinear pieces do not cross), sorted by a1.
 /// Complexity: O(N) for a rope that keeps its clearance.
+template <class = void>
 [[nodiscard]] inline std::vector<intersection> self_intersections(const polyline2& pl,
                                                                   double cell) {
   std::vector<intersection> out;
@@ -94,6 +99,7 @@ struct layout_limits {
   double margin = 0.015;
 
   /// Limits for a rope of radius r on the table box [lo, hi].
+  template <class = void>
   [[nodiscard]] static layout_limits for_radius(double r, const Eigen::Vector2d& lo,
                                                 const Eigen::Vector2d& hi) {
     layout_limits l;
@@ -121,6 +127,7 @@ struct rope_layout {
   std::vector<layout_crossing> crossings;
 
   /// The passages' arc positions in tracing order, with the tips: A_0 = 0, A_1..A_n, A_{n+1}.
+  template <class = void>
   [[nodiscard]] std::vector<double> breakpoints() const {
     std::vector<double> b{0.0};
     for (const auto& c : crossings) b.push_back(c.upper), b.push_back(c.lower);
@@ -132,6 +139,7 @@ struct rope_layout {
   [[nodiscard]] int passages() const noexcept { return 2 * static_cast<int>(crossings.size()); }
 
   /// The same rope traced from the other end.
+  template <class = void>
   [[nodiscard]] rope_layout reversed() const {
     std::vector<Eigen::Vector2d> p(path.points().rbegin(), path.points().rend());
     rope_layout r{path_through(p), {}};
@@ -148,6 +156,7 @@ using layout_problem = std::optional<std::string>;
 /// inside the table, bends, crossing angles and separation, tips away from crossings, and
 /// the clearance between strands away from crossings.
 /// Complexity: O(N) with the grid (N vertices).
+template <class = void>
 [[nodiscard]] inline layout_problem check_layout(const rope_layout& l, const layout_limits& lim) {
   const auto& p = l.path.points();
   const auto& a = l.path.arcs();
@@ -211,6 +220,7 @@ using layout_problem = std::optional<std::string>;
 /// (`kept`, already in the new path's arc positions, within `tol`), refining `kept` to the
 /// exact intersections: returns the intersections that are new, or nothing if a kept crossing
 /// is missing.
+template <class = void>
 [[nodiscard]] inline std::optional<std::vector<intersection>> new_intersections(
     const std::vector<intersection>& xs, std::vector<layout_crossing>& kept, double tol) {
   std::vector<bool> used(xs.size(), false);

@@ -20,12 +20,14 @@
 namespace kpo::detail::demo {
 
 /// A uniform real in [lo, hi) (`random_engine::uniform`).
+template <class = void>
 [[nodiscard]] inline double uniform(random_engine& rng, double lo, double hi) {
   return rng.uniform(lo, hi);
 }
 
 /// Makes the polyline `pts` exactly `len` long by moving its last point along its last piece
 /// (or cutting it short): the rope keeps its length through rounding and smoothing.
+template <class = void>
 inline void set_length(std::vector<Eigen::Vector2d>& pts, double len) {
   const double now = polyline_length(pts);
   if (now > len) {
@@ -38,6 +40,7 @@ inline void set_length(std::vector<Eigen::Vector2d>& pts, double len) {
 
 /// Points of a "turtle" path: from `start` heading `dir`, pieces of (length, signed curvature)
 /// sampled every `step` (curvature > 0 turns left).
+template <class = void>
 [[nodiscard]] inline std::vector<Eigen::Vector2d> turtle(
     const Eigen::Vector2d& start, double heading,
     const std::vector<std::pair<double, double>>& pieces, double step) {
@@ -62,6 +65,7 @@ inline void set_length(std::vector<Eigen::Vector2d>& pts, double len) {
 }
 
 /// Appends `pts` (skipping its first point, which repeats `out.back()`) to `out`.
+template <class = void>
 inline void append_tail(std::vector<Eigen::Vector2d>& out,
                         const std::vector<Eigen::Vector2d>& pts) {
   out.insert(out.end(), pts.begin() + 1, pts.end());
@@ -94,12 +98,14 @@ struct layout_step {
 
 /// True if both terminal segments of `l` are at least `reserve` long (rope left for later
 /// steps).
+template <class = void>
 [[nodiscard]] inline bool keeps_reserve(const rope_layout& l, double reserve) {
   const std::vector<double> b = l.breakpoints();
   return b[1] >= reserve && b.back() - b[b.size() - 2] >= reserve;
 }
 
 /// Arc positions at least `gap` away from every passage and tip, every `step`.
+template <class = void>
 [[nodiscard]] inline std::vector<double> free_arcs(const rope_layout& l, double gap, double step) {
   const std::vector<double> b = l.breakpoints();
   std::vector<double> out;
@@ -113,6 +119,7 @@ struct layout_step {
 
 /// Smooths the vertices within `half` of vertex `j` (binomial filter, `passes` times), the
 /// vertices at the window's ends fixed: rounds off a corner without moving the rest.
+template <class = void>
 inline void smooth_around(std::vector<Eigen::Vector2d>& pts, std::size_t j, std::size_t half,
                           int passes) {
   if (pts.size() < 3) return;
@@ -181,6 +188,7 @@ template <class OtherOk>
 /// The arc position a2 > a1 where the chord from path(a1) first reaches `chord`, if the rope
 /// is straight enough there (both tangents within 25° of the chord; the kink this leaves
 /// at the junctions is within the bend limit).
+template <class = void>
 [[nodiscard]] inline std::optional<double> straight_span(const polyline2& path, double a1,
                                                          double chord, double h) {
   const double len = path.length();

@@ -36,6 +36,7 @@ struct cross_request {
 /// table ahead is free, and turns towards the table's middle as hard as the bend limit allows
 /// when the point a look-ahead distance ahead would leave the table (a rope end put down by a
 /// hand stays on the table). Points every `lim.spacing / 2`.
+template <class = void>
 [[nodiscard]] inline std::vector<Eigen::Vector2d> steered_tail(const Eigen::Vector2d& start,
                                                                double heading, double length,
                                                                double bend,
@@ -77,6 +78,7 @@ struct route_shape {
 };
 
 /// A random route shape.
+template <class = void>
 [[nodiscard]] inline route_shape random_shape(double len, random_engine& rng) {
   route_shape s;
   s.w1 = uniform(rng, 0.35, 1.0);
@@ -92,6 +94,7 @@ struct route_shape {
 struct route_target {
   Eigen::Vector2d x, d, u, q;
 };
+template <class = void>
 [[nodiscard]] inline route_target target_of(const rope_layout& l0, double ax, double argument,
                                             const layout_limits& lim) {
   route_target t;
@@ -107,6 +110,7 @@ struct route_target {
 /// re-routed part (within a sample spacing of `at`, when given), and the layout passes
 /// `check_layout`; the terminal is the upper strand when `over`. Measures the move's
 /// parameters on the construction.
+template <class = void>
 [[nodiscard]] inline std::optional<layout_step> accept_cross(
     const rope_layout& l0, rope_layout l1, const std::vector<double>& b, double ap, bool over,
     const layout_limits& lim, const std::optional<Eigen::Vector2d>& at) {
@@ -134,6 +138,7 @@ struct route_target {
 /// the tail past X is `tail` long and the rope keeps its length. Accepted if exactly one new
 /// crossing appears, at X, and the layout passes `check_layout`; `over`: the terminal is the
 /// upper strand.
+template <class = void>
 [[nodiscard]] inline std::optional<layout_step> route_end(const rope_layout& l0, double ax,
                                                           double argument, bool over, double tail,
                                                           double ap, const route_shape& shape,
@@ -186,6 +191,7 @@ struct route_target {
 /// The Cross move of the end terminal that `q` asks for. Each of `tries` draws takes a random
 /// route shape and a pivot on the terminal segment where the rope left for the Bézier is 1.05
 /// to 3 times the straight distance to Q (or the requested pivot).
+template <class = void>
 [[nodiscard]] inline std::optional<layout_step> cross_end(const rope_layout& l0,
                                                           const cross_request& q,
                                                           const layout_limits& lim,
@@ -232,6 +238,7 @@ struct route_target {
 /// crossed strand; over or under. At most 45% of the rope is re-routed (a hand moves the end
 /// part, not most of the rope) and both terminal segments keep `reserve` of rope. `tries`
 /// draws.
+template <class = void>
 [[nodiscard]] inline std::optional<layout_step> random_cross_end(
     const rope_layout& l0, const layout_limits& lim, random_engine& rng, int tries,
     double min_length, double max_length, double reserve) {
@@ -287,6 +294,7 @@ struct route_target {
 
 /// A smooth curve through `pts` (centripetal Catmull–Rom), leaving `pts[0]` along `start_dir`
 /// and ending at the last point; sampled every `step` / 4 or finer.
+template <class = void>
 [[nodiscard]] inline std::vector<Eigen::Vector2d> curve_through(std::vector<Eigen::Vector2d> pts,
                                                                 const Eigen::Vector2d& start_dir,
                                                                 double step) {
@@ -321,6 +329,7 @@ struct route_target {
 /// so that the rope keeps its length. Accepted if exactly one new crossing appears (a Cross
 /// move: the terminal over the crossed strand when `over`) and the layout passes
 /// `check_layout`; its parameters are measured on the construction.
+template <class = void>
 [[nodiscard]] inline std::optional<layout_step> lay_end(
     const rope_layout& l0, const std::vector<Eigen::Vector2d>& waypoints, bool over,
     const layout_limits& lim) {

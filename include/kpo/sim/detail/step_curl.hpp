@@ -20,6 +20,7 @@ namespace kpo::detail::demo {
 /// sliding back by the curl's extra length. The curl is an alpha loop: a turn of θ, a straight
 /// run, a turn of 360° − 2θ on a circle of radius ρ, the same run and a turn of θ; the two runs
 /// cross at an angle 2θ below the loop. `tries` random shapes.
+template <class = void>
 [[nodiscard]] inline std::optional<layout_step> curl_at(const rope_layout& l0, double ac, int side,
                                                         bool first_upper, const layout_limits& lim,
                                                         random_engine& rng, int tries) {
@@ -59,6 +60,7 @@ namespace kpo::detail::demo {
 }
 
 /// The R1 step `q` asks for (see `curl_at`).
+template <class = void>
 [[nodiscard]] inline std::optional<layout_step> curl_end(const rope_layout& l0,
                                                          const curl_request& q,
                                                          const layout_limits& lim,
@@ -69,6 +71,7 @@ namespace kpo::detail::demo {
 
 /// A random R1 step: a curl at a random free place, side and vertical order, leaving both
 /// terminal segments `reserve` of rope.
+template <class = void>
 [[nodiscard]] inline std::optional<layout_step> random_curl_end(const rope_layout& l0,
                                                                 const layout_limits& lim,
                                                                 random_engine& rng, int tries,

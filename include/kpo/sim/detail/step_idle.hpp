@@ -21,6 +21,7 @@ namespace kpo::detail::demo {
 /// Moves the end terminal's part to a new place without crossing anything (a step the plan
 /// must skip): a Bézier from a pivot on the terminal segment to a random tip of the same
 /// length.
+template <class = void>
 [[nodiscard]] inline std::optional<layout_step> wiggle_end(const rope_layout& l0,
                                                            const layout_limits& lim,
                                                            random_engine& rng, int tries) {

@@ -25,6 +25,7 @@ struct strand_hit {
   double distance = 0;
   double arc = 0;
 };
+template <class = void>
 [[nodiscard]] inline std::optional<strand_hit> nearest_strand(const rope_layout& l0, double at,
                                                               int side, double min_d, double max_d,
                                                               const layout_limits& lim) {
@@ -56,6 +57,7 @@ struct strand_hit {
 /// Pushes a finger-shaped tongue (quarter turn, straight side, half turn, straight side,
 /// quarter turn) from arc position `at` across the nearest strand on `side`, the end tip
 /// sliding back by the tongue's extra length. `tries` random shapes.
+template <class = void>
 [[nodiscard]] inline std::optional<layout_step> tongue_at(const rope_layout& l0, double at,
                                                           int side, bool tongue_over,
                                                           const layout_limits& lim,
@@ -102,6 +104,7 @@ struct strand_hit {
 }
 
 /// The R2 step `q` asks for (see `tongue_at`).
+template <class = void>
 [[nodiscard]] inline std::optional<layout_step> tongue_end(const rope_layout& l0,
                                                            const tongue_request& q,
                                                            const layout_limits& lim,
@@ -112,6 +115,7 @@ struct strand_hit {
 
 /// A random R2 step: a tongue at a random free place that has a strand within reach, leaving
 /// both terminal segments `reserve` of rope.
+template <class = void>
 [[nodiscard]] inline std::optional<layout_step> random_tongue_end(const rope_layout& l0,
                                                                   const layout_limits& lim,
                                                                   random_engine& rng, int tries,
