@@ -10,6 +10,7 @@
 #include <iostream>
 #include <kpo/io.hpp>
 #include <kpo/kpo.hpp>
+#include <kpo/sim.hpp>
 
 int main() {
   // A top-down camera over a 64 cm × 48 cm table area: 1 mm per pixel, 0.1 mm height units.

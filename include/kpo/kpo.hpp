@@ -1,5 +1,7 @@
 /// @file
-/// Umbrella header: includes every layer of kpo.
+/// Umbrella header: includes every layer of kpo that a program planning and executing a knot
+/// needs — all but `sim/` (the simulator: include `kpo/sim.hpp`), `io/` and `testing/`
+/// (docs/architecture.md, docs/compile-cost.md).
 #pragma once
 
 #include "kpo/topology.hpp"
@@ -8,4 +10,3 @@
 #include "kpo/vision.hpp"
 #include "kpo/robot.hpp"
 #include "kpo/manipulation.hpp"
-#include "kpo/sim.hpp"
