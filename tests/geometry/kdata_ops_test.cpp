@@ -4,6 +4,12 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <sstream>
+
+#include "kpo/core/format.hpp"
+#include "kpo/core/random.hpp"
 
 #include "kdata_fixtures.hpp"
 
@@ -233,4 +239,29 @@ TEST_CASE("valid_kdata checks once and carries the check", "[geometry][kdata][er
   // A query out of range is a bad argument, not bad K-data.
   CHECK_THROWS_AS(kpo::segment(good, 9), kpo::invalid_input);
   CHECK_THROWS_WITH(kpo::segment(good, 9), Contains("segment 9"));
+}
+
+// detail::format_number replaced std::ostringstream in the messages and text forms of kdata_ops,
+// serial_chain and object_parameters: it must print exactly what the stream printed.
+TEST_CASE("format_number prints what an ostream with that precision prints", "[geometry][format]") {
+  const auto stream = [](double v, int precision, bool fixed) {
+    std::ostringstream os;
+    if (fixed) os.setf(std::ios::fixed);
+    os.precision(precision);
+    os << v;
+    return os.str();
+  };
+  kpo::random_engine rng(kpo::splitmix64(20261218));
+  for (int i = 0; i < 2000; ++i) {
+    const double v = rng.uniform(-1.0, 1.0) * std::pow(10.0, rng.uniform(-12.0, 12.0));
+    const int precision = rng.integer(0, 17);
+    for (const bool fixed : {false, true})
+      REQUIRE(kpo::detail::format_number(v, precision, fixed) == stream(v, precision, fixed));
+  }
+  for (const double v : {0.0, -0.0, 1e300, -1e-300, std::numeric_limits<double>::infinity(),
+                         std::numeric_limits<double>::quiet_NaN(), 137.5, 0.25})
+    for (const bool fixed : {false, true}) {
+      CHECK(kpo::detail::format_number(v, 6, fixed) == stream(v, 6, fixed));
+      CHECK(kpo::detail::format_number(v, 3, fixed) == stream(v, 3, fixed));
+    }
 }
