@@ -59,8 +59,8 @@ std::string category_of(const run_record& r) {
   if (r.steps.empty()) return "no step executed";
   const executed_step& last = r.steps.back();
   switch (last.status) {
-    case step_status::not_executable: return "not executable (reach, joint path)";
-    case step_status::failed: {
+    case step_outcome::not_executable: return "not executable (reach, joint path)";
+    case step_outcome::failed: {
       const std::string& f = last.failure;
       if (f.find("slipped") != std::string::npos || f.find("grasp") != std::string::npos)
         return "motion stopped: grasp";
@@ -69,9 +69,9 @@ std::string category_of(const run_record& r) {
         return "motion stopped: joint limit";
       return "motion stopped: other";
     }
-    case step_status::vision_failed: return "vision failed";
-    case step_status::mismatched: return "wrong state, replanning exhausted";
-    case step_status::matched: return "wrong knot at the end";
+    case step_outcome::vision_failed: return "vision failed";
+    case step_outcome::mismatched: return "wrong state, replanning exhausted";
+    case step_outcome::matched: return "wrong knot at the end";
   }
   return "other";
 }

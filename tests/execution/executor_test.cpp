@@ -166,7 +166,7 @@ TEST_CASE("executor: a step whose rope stays as it was is replanned and the plan
   INFO(rec.outcome.message);
   REQUIRE(rec.outcome.success);
   REQUIRE(rec.steps.size() == 4);
-  CHECK(rec.steps[1].status == step_status::mismatched);
+  CHECK(rec.steps[1].status == step_outcome::mismatched);
   CHECK(rec.steps[1].plan_step == 2);
   CHECK(rec.steps[2].plan_step == 2);
   CHECK(rec.steps[2].matched);
@@ -186,7 +186,7 @@ TEST_CASE("executor: a wrong crossing is replanned by a search over Cross moves"
   INFO(rec.outcome.message);
   REQUIRE(rec.outcome.success);
   REQUIRE(rec.steps.size() == 2);
-  CHECK(rec.steps[0].status == step_status::mismatched);
+  CHECK(rec.steps[0].status == step_outcome::mismatched);
   CHECK(rec.steps[1].plan_step == 3);
   CHECK_THAT(rec.decisions.back().text, Catch::Contains("no move needed reaching plan state 2"));
 }

@@ -80,7 +80,7 @@ kpo::run_record hand_record() {
   s.trajectories[0] = ramp(40, 6.0, 0.0);
   s.expected = r.frames[1].p;
   s.observed = r.frames[1].p;
-  s.status = kpo::step_status::matched;
+  s.status = kpo::step_outcome::matched;
   s.matched = true;
   r.steps.push_back(s);
   r.decisions.push_back({1, "observed <b>&</b> differs: searching"});

@@ -120,8 +120,8 @@ TEST_CASE("closed loop: the robot ties the demonstrated overhand knot seen throu
   CHECK(r.outcome.success == (r.outcome.final_knot == "3_1"));
   CHECK(r.outcome.success == (k->name == std::optional<std::string>("3_1")));
   for (const executed_step& s : r.steps) {
-    CHECK(s.matched == (s.status == step_status::matched));
-    if (s.status == step_status::failed || s.status == step_status::not_executable) CHECK_FALSE(s.failure.empty());
+    CHECK(s.matched == (s.status == step_outcome::matched));
+    if (s.status == step_outcome::failed || s.status == step_outcome::not_executable) CHECK_FALSE(s.failure.empty());
   }
   if (!r.outcome.success) WARN("the overhand was not tied: " + r.outcome.message);
 }
@@ -158,7 +158,7 @@ TEST_CASE("closed loop: a grasp released early is seen and recovered by replanni
   REQUIRE(r.steps.size() >= 2);
   // The slip: the motion ran to its end (the backend reported nothing), but the camera saw the
   // rope still without its loop.
-  CHECK(r.steps[0].status == step_status::mismatched);
+  CHECK(r.steps[0].status == step_outcome::mismatched);
   CHECK(r.steps[0].observed == std::optional<pdata>(pl.states[0].p));
   // The replanning search found the observed state in the plan, and the step was run again.
   REQUIRE(r.decisions.size() >= 2);

@@ -474,7 +474,7 @@ class executor {
                                      helper_->joints(), att);
           }
         } catch (const invalid_input& e) {
-          es.status = step_status::not_executable;
+          es.status = step_outcome::not_executable;
           es.failure = e.what();
           rec_.steps.push_back(es);
           visitor.on_step(rec_.steps.back());
@@ -486,7 +486,7 @@ class executor {
         visitor.on_commands(sp.commands);
         for (const robot_command& c : sp.commands) es.commands.push_back(to_string(c));
         if (!sp.ok()) {
-          es.status = step_status::not_executable;
+          es.status = step_outcome::not_executable;
           es.failure = sp.failure();
           rec_.steps.push_back(es);
           visitor.on_step(rec_.steps.back());
@@ -509,16 +509,16 @@ class executor {
         es.frame_after = after.index;
         if (after.vision_error.empty()) es.observed = after.p;
         if (!ex.ok) {
-          es.status = step_status::failed;
+          es.status = step_outcome::failed;
           es.failure = ex.message;
         } else if (!after.vision_error.empty()) {
-          es.status = step_status::vision_failed;
+          es.status = step_outcome::vision_failed;
           es.failure = after.vision_error;
         } else if (after.p == expected) {
-          es.status = step_status::matched;
+          es.status = step_outcome::matched;
           es.matched = true;
         } else {
-          es.status = step_status::mismatched;
+          es.status = step_outcome::mismatched;
           es.failure = "observed " + pdata_line(after.p) + ", expected " + pdata_line(expected);
         }
         rec_.steps.push_back(es);
@@ -528,7 +528,7 @@ class executor {
           break;
         }
         const bool unchanged = after.vision_error.empty() && after.p == before.p;
-        if (es.status == step_status::failed && unchanged && ai + 1 < opt_.attempts.size()) {
+        if (es.status == step_outcome::failed && unchanged && ai + 1 < opt_.attempts.size()) {
           decide(step_no, "step " + std::to_string(step_no) + " failed (" + es.failure +
                               ") with the rope unchanged: retrying with " + opt_.attempts[ai + 1].text());
           continue;

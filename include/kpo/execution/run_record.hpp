@@ -42,7 +42,7 @@ struct observed_frame {
 };
 
 /// How an executed step ended.
-enum class step_status {
+enum class step_outcome {
   matched,         ///< the observed P-data after the step is the expected one
   mismatched,      ///< the step ran, but the rope reached another state (see `observed`)
   not_executable,  ///< no motion could be planned (a point out of reach, no joint path)
@@ -51,13 +51,13 @@ enum class step_status {
 };
 
 /// "matched", "mismatched", "not executable", "failed" or "vision failed".
-[[nodiscard]] inline std::string to_string(step_status s) {
+[[nodiscard]] inline std::string to_string(step_outcome s) {
   switch (s) {
-    case step_status::matched: return "matched";
-    case step_status::mismatched: return "mismatched";
-    case step_status::not_executable: return "not executable";
-    case step_status::failed: return "failed";
-    case step_status::vision_failed: return "vision failed";
+    case step_outcome::matched: return "matched";
+    case step_outcome::mismatched: return "mismatched";
+    case step_outcome::not_executable: return "not executable";
+    case step_outcome::failed: return "failed";
+    case step_outcome::vision_failed: return "vision failed";
   }
   return "?";
 }
@@ -98,7 +98,7 @@ struct executed_step {
   /// The P-data observed after the step (nullopt when nothing was observed or the vision
   /// failed).
   std::optional<pdata> observed;
-  step_status status = step_status::matched;
+  step_outcome status = step_outcome::matched;
   /// True iff `status == matched`.
   bool matched = false;
   /// What went wrong, naming the arm, command and point, or the contact; empty when matched.
