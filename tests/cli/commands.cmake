@@ -61,14 +61,14 @@ endforeach()
 foreach(i 2 4)
   math(EXPR _f "${i} - 1")
   kpo_cli_test(NAME commands.figure_eight.step${i} EXIT 1
-    STDOUT "helper grasp_rope .*not executable: the arms come within -?[0-9.]+ m of each other \\(main link [0-9] - helper "
+    STDOUT "helper grasp_rope .*not executable: under-crossing: the arms come within -?[0-9.]+ m of each other \\(main link [0-9] - helper "
     ARGS commands --plan ${_e}_plan.json --step ${i} --present ${_e}_${_f}_rgb.png:${_e}_${_f}_height.png
          --camera ${_cam})
   list(APPEND _commands_tests cli.commands.figure_eight.step${i})
 endforeach()
 # Step 2 of the overhand goes under: the helper arm holds the crossed segment up.
 kpo_cli_test(NAME commands.overhand.under EXIT 1
-  STDOUT "1\\. helper grasp_rope .*\n2\\. helper lift_rope dz=0\\.0600\n3\\. main grasp_rope .*helper move_rope .*\n[0-9]+\\. helper release_rope\nmain arm: .*helper arm: .*not executable: the arms come within"
+  STDOUT "1\\. helper grasp_rope .*\n2\\. helper lift_rope dz=0\\.0600\n3\\. main grasp_rope .*helper move_rope .*\n[0-9]+\\. helper release_rope\nnot executable: under-crossing: the arms come within"
   ARGS commands --plan ${_o}_plan.json --step 2 --present ${_o}_1_rgb.png:${_o}_1_height.png --camera ${_cam})
 kpo_cli_test(NAME commands.overhand.json EXIT 0
   STDOUT "^\\{\"parameters\":\\{\"grasp\":\\{\"x\":0\\.[0-9]+,\"y\":[-0-9.e]+,\"z\":[0-9.e-]+,\"theta\":[-0-9.e]+\\},\"cross\":\\{.*\"via\":\\[\\{.*\\}\\]\\},\"commands\":\\[\\{\"arm\":\"main\",\"cmd\":\"grasp_rope\",\"x\":.*\\{\"arm\":\"main\",\"cmd\":\"lift_rope\",\"dz\":0\\.1\\}.*\\{\"arm\":\"main\",\"cmd\":\"release_rope\"\\}\\]\\}\n$"

@@ -89,11 +89,44 @@ struct rig {
   std::ostringstream log;
   recording_backend main{log, "main", cell.main.home};
   recording_backend helper{log, "helper", cell.helper.home};
-  workcell_planner planner{cell, {}, {}};
+  // The scripted world has no arms that could collide, and these cases test the loop, not the
+  // arms' clearance: manipulation's refusal of under-crossings whose forearms come too close
+  // (docs/manipulation.md) is switched off here. The MuJoCo tests, and the case below with the
+  // default planner, keep it.
+  workcell_planner planner{cell, no_clearance(), {}};
   executor_options opt;
+
+  static step_options no_clearance() {
+    step_options o;
+    o.motion.min_clearance = -1.0;
+    return o;
+  }
 };
 
 }  // namespace
+
+TEST_CASE("executor: with the default planner an under-crossing whose arms would clash is not executed", "[execution]") {
+  // The bundled overhand's second step goes under the crossed segment; in the default workcell
+  // the two forearms cannot keep their margin for it (docs/manipulation.md). The executor must
+  // record it as not executable, with the clearance named, and never send it to the arms.
+  const plan& pl = fixture().pl;
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < pl.states.size(); ++i) order.push_back(i);
+  scripted_source src = source_of(order);
+  rig r;
+  const workcell_planner strict{r.cell, {}, {}};
+  const run_record rec = execute_plan(pl, src, workcell_view_camera(), r.main, r.helper, strict, r.opt);
+  INFO(rec.outcome.message);
+  CHECK_FALSE(rec.outcome.success);
+  bool refused_under = false;
+  for (const executed_step& s : rec.steps) {
+    if (s.status != step_outcome::not_executable) continue;
+    if (s.move.find("under") == std::string::npos) continue;
+    refused_under = true;
+    CHECK(s.failure.find("arms come within") != std::string::npos);
+  }
+  CHECK(refused_under);
+}
 
 TEST_CASE("executor: a world that does what the plan says gives a matched run and a full record", "[execution]") {
   const plan& pl = fixture().pl;
@@ -214,7 +247,7 @@ TEST_CASE("executor: a demonstration too large or too tight for the rope is refu
   CHECK(rec.frames.empty());
   CHECK(rec.steps.empty());
   REQUIRE(rec.decisions.size() == 1);
-  CHECK_THAT(rec.decisions[0].text, Catch::Contains("the work area is 0.500 m x 0.700 m"));
+  CHECK_THAT(rec.decisions[0].text, Catch::Contains("the work area is 0.480 m x 0.680 m"));
   // Too small: on a short rope the passages come closer than the rope can bend.
   r.opt.rope_length = 0.1;
   rec = execute_plan(pl, src, workcell_view_camera(), r.main, r.helper, r.planner, r.opt);

@@ -274,7 +274,7 @@ TEST_CASE("check_trajectory names limit violations and speed excess", "[robot][j
   CHECK_THROWS_WITH(kpo::check_trajectory(arm, t), Catch::Contains("2 samples but 1 times"));
 }
 
-TEST_CASE("the fast search and the reference give valid paths; the fast one far cheaper",
+TEST_CASE("the fast search and the reference give valid paths, and the fast one is far cheaper",
           "[robot][property]") {
   const kpo::pa10 arm;
   const auto poses = cross_move({0.45, -0.20}, 150 * deg, {0.55, 0.15}, -120 * deg, 0.02);
