@@ -450,7 +450,7 @@ class executor {
         es.expected = expected;
         es.frame_before = rec_.frames.size() - 1;
         es.frame_after = es.frame_before;
-        const observed_frame& before = rec_.frames.back();
+        const observed_frame& before = rec_.frames.back();  // valid until the next observe()
         step_plan sp;
         plan one;  // a replanned forward Cross move as a one-step plan
         try {
@@ -527,7 +527,8 @@ class executor {
           advanced = true;
           break;
         }
-        const bool unchanged = after.vision_error.empty() && after.p == before.p;
+        // `before` referred into rec_.frames, which observe() has grown since: index it again.
+        const bool unchanged = after.vision_error.empty() && after.p == rec_.frames[es.frame_before].p;
         if (es.status == step_outcome::failed && unchanged && ai + 1 < opt_.attempts.size()) {
           decide(step_no, "step " + std::to_string(step_no) + " failed (" + es.failure +
                               ") with the rope unchanged: retrying with " + opt_.attempts[ai + 1].text());
