@@ -160,8 +160,8 @@ TEST_CASE("A requested Cross move keeps the rest of the rope and has the request
 TEST_CASE("Bundled knots: the Cross moves tie the knots their names say",
           "[sim][demonstration][example]") {
   const auto all = kpo::bundled_demonstrations();
-  REQUIRE(all.size() == 3);
-  const std::size_t expected_steps[] = {3, 4, 4};
+  REQUIRE(all.size() == 5);
+  const std::size_t expected_steps[] = {3, 4, 4, 5, 5};
   for (std::size_t i = 0; i < all.size(); ++i) {
     const auto& b = all[i];
     CAPTURE(b.name);

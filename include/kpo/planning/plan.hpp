@@ -18,9 +18,11 @@
 #include "kpo/topology/closure.hpp"
 #include "kpo/topology/identify.hpp"
 #include "kpo/topology/invariants.hpp"
+#include "kpo/topology/knot_table.hpp"
 #include "kpo/topology/laurent.hpp"
 #include "kpo/topology/moves.hpp"
 #include "kpo/topology/pdata.hpp"
+#include "kpo/topology/simplify.hpp"
 
 namespace kpo {
 
@@ -78,16 +80,31 @@ struct knot_summary {
 };
 
 /// The over-closure knot of a rope's state, or nothing if the state is not realisable (no
-/// rope on a table has it, so it has no over-closure). Complexity: that of `invariants_of`.
+/// rope on a table has it, so it has no over-closure). The name is the table's when the
+/// invariants determine it (`knot_invariants::knot`); when they leave several candidates, a
+/// candidate whose crossing number exceeds the crossings of the over-closure with its curls
+/// removed cannot be the knot (a knot's crossing number is at most the crossings of any of its
+/// diagrams), and the name is given if exactly one candidate remains — so a rope tied as the
+/// five-crossing cinquefoil is named 5_1, not left between 5_1 and 10_132
+/// (docs/planning.md#bundled-demonstrations). Complexity: that of `invariants_of`.
 template <class = void>
 [[nodiscard]] inline std::optional<knot_summary> over_closure_knot(const pdata& rope) {
   if (!is_realisable(rope)) return std::nullopt;
-  const knot_invariants inv = invariants_of(over_closure(rope));
+  const closed_diagram closure = over_closure(rope);
+  const knot_invariants inv = invariants_of(closure);
   knot_summary k;
   k.jones = inv.jones;
   k.alexander = inv.alexander;
   k.determinant = inv.determinant;
-  if (const auto m = inv.knot()) {
+  std::optional<knot_match> m = inv.knot();
+  if (!m && inv.candidates.size() > 1) {
+    const int bound = remove_curls(closure).crossings();
+    std::vector<knot_match> small;
+    for (const knot_match& c : inv.candidates)
+      if (const auto e = find_knot(c.name); e && e->crossing_number() <= bound) small.push_back(c);
+    if (small.size() == 1) m = small.front();
+  }
+  if (m) {
     k.name = std::string(m->name);
     k.mirror = m->mirror;
   }
