@@ -1,7 +1,8 @@
 // The bundled demonstrations (thesis §5.3, Fig. 5.2): knots tied by Cross moves of the end
 // terminal, rendered as RGB + height frames with the camera file `kpo plan` needs.
 //
-//   example_30_demonstrations [NAME...]     NAME: overhand, figure-eight, tucked-overhand, all
+//   example_30_demonstrations [NAME...]     NAME: overhand, figure-eight, tucked-overhand,
+//                                           cinquefoil, stevedore, all
 //
 // writes camera.json and NAME_I_rgb.png / NAME_I_height.png (state I = 0, 1, …) into the
 // current directory — by default the overhand only (the frames are large, 1600 × 1200) — and
