@@ -3,7 +3,7 @@
 # run (a tied overhand seen through the camera) is the closed-loop test of tests/mujoco/.
 if(TARGET kpo::mujoco)
   kpo_cli_test(NAME demo.unknown_knot EXIT 2
-    STDERR "no bundled demonstration 'granny' \\(known: overhand, figure-eight, tucked-overhand\\)"
+    STDERR "no bundled demonstration 'granny' \\(known: overhand, figure-eight, tucked-overhand, cinquefoil, stevedore\\)"
     ARGS demo --knot granny)
   kpo_cli_test(NAME demo.bad_seed EXIT 2 STDERR "--seed: '-3' is not a non-negative integer"
     ARGS demo --seed -3)
