@@ -17,6 +17,7 @@
 #include "kpo/testing/plan_check.hpp"
 #include "kpo/topology/invariants.hpp"
 #include "kpo/topology/knot_table.hpp"
+#include "kpo/topology/legal_moves.hpp"
 #include "kpo/topology/simplify.hpp"
 #include "kpo/vision/pipeline.hpp"
 
@@ -154,4 +155,30 @@ TEST_CASE("Bundled cinquefoil and stevedore: the vision reads every rendered sta
       po.start = k.points.front().table;  // the start terminal follows the previous frame's
     }
   }
+}
+
+TEST_CASE("The crossing-number bound names a knot only when one candidate is small enough",
+          "[sim][demonstration][planning]") {
+  // KnotInfo's 8_16 cut open (tests/data/invariants_8_16.pdata): its polynomials are also
+  // 10_156's, and its over-closure has 8 crossings, so only 8_16 can have this diagram.
+  const std::vector<int> sigma{6, 7, 14, 9, 12, 1, 2, 13, 4, 15, 16, 5, 8, 3, 10, 11};
+  const std::vector<int> attr{1, 2, 1, 4, 3, 2, 1, 4, 3, 2, 1, 4, 3, 2, 1, 2};
+  const kpo::pdata p = kpo::pdata::from_columns(sigma, attr);
+  const kpo::knot_invariants inv = kpo::invariants_of(kpo::over_closure(p));
+  REQUIRE(inv.candidates.size() == 2);
+  CHECK_FALSE(inv.knot());
+  const auto k = kpo::over_closure_knot(p);
+  REQUIRE(k);
+  CHECK(k->name == std::optional<std::string>("8_16"));
+  // After an R2 move the over-closure has at least 10 crossings: 10_156 could draw it too, and
+  // no name is given.
+  kpo::move_kinds r2_only{false, true, false, false, false};
+  const std::vector<kpo::move> r2 = kpo::legal_moves(p, r2_only);
+  REQUIRE_FALSE(r2.empty());
+  const kpo::pdata q = kpo::apply(p, r2.front());
+  REQUIRE(kpo::remove_curls(kpo::over_closure(q)).crossings() >= 10);
+  const auto kq = kpo::over_closure_knot(q);
+  REQUIRE(kq);
+  CHECK(kq->jones == k->jones);
+  CHECK_FALSE(kq->name);
 }
