@@ -20,6 +20,7 @@
 
 #include "kpo/core/error.hpp"
 #include "kpo/core/random.hpp"
+#include "kpo/sim/detail/value_noise.hpp"
 #include "kpo/sim/rope_centreline.hpp"
 #include "kpo/vision/image.hpp"
 #include "kpo/vision/pinhole_camera.hpp"
@@ -337,26 +338,8 @@ class rgbd_renderer {
 
   [[nodiscard]] double texture(double x, double y) const {
     if (cfg_.table_texture == 0) return 1;
-    const std::uint64_t seed = splitmix64(cfg_.texture_seed);
-    const auto lattice = [seed](std::int64_t ix, std::int64_t iy, std::uint64_t octave) {
-      std::uint64_t hsh = seed ^ (static_cast<std::uint64_t>(ix) * 0x9e3779b97f4a7c15ull);
-      hsh = splitmix64(hsh ^ (static_cast<std::uint64_t>(iy) * 0xc2b2ae3d27d4eb4full));
-      return unit_double(splitmix64(hsh + octave));
-    };
-    const auto octave = [&](double scale, std::uint64_t o) {
-      const double fx = x / scale, fy = y / scale;
-      const double x0 = std::floor(fx), y0 = std::floor(fy);
-      double tx = fx - x0, ty = fy - y0;
-      tx = tx * tx * (3 - 2 * tx);
-      ty = ty * ty * (3 - 2 * ty);
-      const auto ix = static_cast<std::int64_t>(x0), iy = static_cast<std::int64_t>(y0);
-      const double a = lattice(ix, iy, o), b = lattice(ix + 1, iy, o), c = lattice(ix, iy + 1, o),
-                   d = lattice(ix + 1, iy + 1, o);
-      return (1 - ty) * ((1 - tx) * a + tx * b) + ty * ((1 - tx) * c + tx * d);
-    };
-    const double s = cfg_.table_texture_scale;
-    const double v = (octave(s, 1) + 0.5 * octave(0.5 * s, 2)) / 1.5;
-    return 1 + cfg_.table_texture * (2 * v - 1);
+    return detail::value_noise(cfg_.texture_seed)
+        .brightness(x, y, cfg_.table_texture_scale, cfg_.table_texture);
   }
 
   pinhole_camera cam_;

@@ -16,6 +16,7 @@
 
 #include "kpo/core/error.hpp"
 #include "kpo/core/random.hpp"
+#include "kpo/sim/detail/value_noise.hpp"
 #include "kpo/sim/rope_centreline.hpp"
 #include "kpo/vision/camera.hpp"
 #include "kpo/vision/frame.hpp"
@@ -168,36 +169,19 @@ class rope_renderer {
     return static_cast<std::size_t>(cfg_.width) * static_cast<std::size_t>(cfg_.height);
   }
 
-  // Two octaves of value noise (lattice values from a hash, smoothstep interpolation).
+  // The table texture: two octaves of value noise (`detail::value_noise`, shared with the
+  // RGB-D renderer) per pixel.
   template <class = void>
   void make_texture() {
     tex_.assign(pixels(), 1.0f);
     if (cfg_.table_texture == 0) return;
-    const std::uint64_t seed = splitmix64(cfg_.texture_seed);
-    const auto lattice = [seed](std::int64_t ix, std::int64_t iy, std::uint64_t octave) {
-      std::uint64_t h = seed ^ (static_cast<std::uint64_t>(ix) * 0x9e3779b97f4a7c15ull);
-      h = splitmix64(h ^ (static_cast<std::uint64_t>(iy) * 0xc2b2ae3d27d4eb4full));
-      return unit_double(splitmix64(h + octave));
-    };
-    const auto octave = [&](double x, double y, double scale, std::uint64_t o) {
-      const double fx = x / scale, fy = y / scale;
-      const double x0 = std::floor(fx), y0 = std::floor(fy);
-      double tx = fx - x0, ty = fy - y0;
-      tx = tx * tx * (3 - 2 * tx);
-      ty = ty * ty * (3 - 2 * ty);
-      const auto ix = static_cast<std::int64_t>(x0), iy = static_cast<std::int64_t>(y0);
-      const double a = lattice(ix, iy, o), b = lattice(ix + 1, iy, o), c = lattice(ix, iy + 1, o),
-                   d = lattice(ix + 1, iy + 1, o);
-      return (1 - ty) * ((1 - tx) * a + tx * b) + ty * ((1 - tx) * c + tx * d);
-    };
+    const detail::value_noise noise(cfg_.texture_seed);
     const double s = cfg_.table_texture_scale_px;
     for (int y = 0; y < cfg_.height; ++y)
-      for (int x = 0; x < cfg_.width; ++x) {
-        const double v = (octave(x, y, s, 1) + 0.5 * octave(x, y, 0.5 * s, 2)) / 1.5;  // 0..1
+      for (int x = 0; x < cfg_.width; ++x)
         tex_[static_cast<std::size_t>(y) * static_cast<std::size_t>(cfg_.width) +
              static_cast<std::size_t>(x)] =
-            static_cast<float>(1 + cfg_.table_texture * (2 * v - 1));
-      }
+            static_cast<float>(noise.brightness(x, y, s, cfg_.table_texture));
   }
 
   template <class ToTable>
