@@ -186,6 +186,8 @@ int main(int argc, char** argv) {
       kpo::rgbd_options ro;
       // KPO_RGBD_FILL overrides rgbd_options::fill_fraction (how its default was chosen).
       if (const char* e = std::getenv("KPO_RGBD_FILL")) ro.fill_fraction = std::atof(e);
+      // KPO_RGBD_FLANK overrides rgbd_options::flank_incidence (degrees).
+      if (const char* e = std::getenv("KPO_RGBD_FLANK")) ro.flank_incidence = std::atof(e) * deg;
       const kpo::rgbd_result r = kpo::rgbd_to_frame(f.view(), nominal, grid, ro, ws);
       t_front.push_back(cpu_seconds() - t0);
       if (argc > 3 && i == 0) write_pictures(argv[3], f, r);
@@ -210,7 +212,7 @@ int main(int argc, char** argv) {
       }
     } catch (const kpo::invalid_input& e) {
       ++rejected;
-      std::cout << what << ": rejected: " << e.what() << "\n";
+      std::cout << what << ": rejected: " << e.what() << std::endl;
     } catch (const std::exception& e) {
       ++crashed;
       std::cout << what << ": CRASH: " << e.what() << "\n";

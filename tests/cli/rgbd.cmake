@@ -38,38 +38,41 @@ kpo_cli_test(NAME rgbd.no_table EXIT 2
 kpo_cli_test(NAME rgbd.rope_without_relief EXIT 2 STDERR "cannot tell which strand is on top at the crossing at pixel"
   ARGS kdata --rgb ${_rd}/rgbd_colour.png --depth ${_rd}/rgbd_table_depth.png
        --camera ${_rd}/rgbd_camera.json)
-kpo_cli_test(NAME rgbd.float_depth_for_uint16_camera EXIT 2
-  STDERR "rgbd_depth.pfm': the camera's depth format is uint16, which is read from a 16-bit grey PNG; this is not a PNG"
-  ARGS kdata --rgb ${_rd}/rgbd_colour.png --depth ${_rd}/rgbd_depth.pfm
-       --camera ${_rd}/rgbd_camera.json)
-kpo_cli_test(NAME rgbd.png_depth_for_float_camera EXIT 2
-  STDERR "rgbd_depth.png': the camera's depth format is float32 \\(metres\\), read from a PFM file; this is a PNG"
-  ARGS kdata --rgb ${_rd}/rgbd_colour.png --depth ${_rd}/rgbd_depth.png
-       --camera ${_rd}/rgbd_camera_f32.json)
-kpo_cli_test(NAME rgbd.8bit_depth EXIT 2 STDERR "rgbd_colour.png': has 8-bit samples; a uint16 depth image is a 16-bit PNG"
-  ARGS kdata --rgb ${_rd}/rgbd_colour.png --depth ${_rd}/rgbd_colour.png
-       --camera ${_rd}/rgbd_camera.json)
-kpo_cli_test(NAME rgbd.depth_wrong_size EXIT 2
-  STDERR "rgbd_depth.png': 320x240 but the camera is 640x480"
-  ARGS kdata --rgb ${_rd}/rgbd_colour.png --depth ${_rd}/rgbd_depth.png
-       --camera ${_rd}/rgbd_camera_640.json)
-kpo_cli_test(NAME rgbd.missing_fx EXIT 2 STDERR "bad_missing_fx.json': RGB-D camera: field \"fx\" is missing"
-  ARGS kdata --rgb ${_rd}/rgbd_colour.png --depth ${_rd}/rgbd_depth.png
-       --camera ${_rd}/bad_missing_fx.json)
-kpo_cli_test(NAME rgbd.bad_rotation EXIT 2 STDERR "bad_rotation.json': pinhole camera: the pose's rotation is not a rotation"
-  ARGS kdata --rgb ${_rd}/rgbd_colour.png --depth ${_rd}/rgbd_depth.png
-       --camera ${_rd}/bad_rotation.json)
-kpo_cli_test(NAME rgbd.bad_depth_format EXIT 2
-  STDERR "bad_depth_format.json': RGB-D camera field \"depth\" field \"format\": expected \"uint16\" or \"float32\", got \"int8\""
-  ARGS kdata --rgb ${_rd}/rgbd_colour.png --depth ${_rd}/rgbd_depth.png
-       --camera ${_rd}/bad_depth_format.json)
-kpo_cli_test(NAME rgbd.bad_distortion EXIT 2
-  STDERR "bad_distortion.json': RGB-D camera field \"distortion\": expected an array of 0, 4 or 5 numbers"
-  ARGS kdata --rgb ${_rd}/rgbd_colour.png --depth ${_rd}/rgbd_depth.png
-       --camera ${_rd}/bad_distortion.json)
-kpo_cli_test(NAME rgbd.bad_model EXIT 2 STDERR "bad_model.json': camera: field \"model\": expected \"pinhole\""
-  ARGS kdata --rgb ${_rd}/rgbd_colour.png --depth ${_rd}/rgbd_depth.png
-       --camera ${_rd}/bad_model.json)
+# Refused depth images and camera files: name, depth image, camera file, expected error (regex),
+# four list entries per test (the colour image is always rgbd_colour.png; "." stands for the
+# ";" in three messages, which would split a list entry).
+set(_rgbd_bad
+  float_depth_for_uint16_camera rgbd_depth.pfm rgbd_camera.json
+    "rgbd_depth.pfm': the camera's depth format is uint16, which is read from a 16-bit grey PNG. this is not a PNG"
+  png_depth_for_float_camera rgbd_depth.png rgbd_camera_f32.json
+    "rgbd_depth.png': the camera's depth format is float32 \\(metres\\), read from a PFM file. this is a PNG"
+  8bit_depth rgbd_colour.png rgbd_camera.json
+    "rgbd_colour.png': has 8-bit samples. a uint16 depth image is a 16-bit PNG"
+  depth_wrong_size rgbd_depth.png rgbd_camera_640.json
+    "rgbd_depth.png': 320x240 but the camera is 640x480"
+  missing_fx rgbd_depth.png bad_missing_fx.json
+    "bad_missing_fx.json': RGB-D camera: field \"fx\" is missing"
+  bad_rotation rgbd_depth.png bad_rotation.json
+    "bad_rotation.json': pinhole camera: the pose's rotation is not a rotation"
+  bad_depth_format rgbd_depth.png bad_depth_format.json
+    "bad_depth_format.json': RGB-D camera field \"depth\" field \"format\": expected \"uint16\" or \"float32\", got \"int8\""
+  bad_distortion rgbd_depth.png bad_distortion.json
+    "bad_distortion.json': RGB-D camera field \"distortion\": expected an array of 0, 4 or 5 numbers"
+  bad_model rgbd_depth.png bad_model.json
+    "bad_model.json': camera: field \"model\": expected \"pinhole\"")
+list(LENGTH _rgbd_bad _n)
+math(EXPR _last "${_n} - 1")
+foreach(_i RANGE 0 ${_last} 4)
+  math(EXPR _j1 "${_i} + 1")
+  math(EXPR _j2 "${_i} + 2")
+  math(EXPR _j3 "${_i} + 3")
+  list(GET _rgbd_bad ${_i} _name)
+  list(GET _rgbd_bad ${_j1} _depth)
+  list(GET _rgbd_bad ${_j2} _cam)
+  list(GET _rgbd_bad ${_j3} _err)
+  kpo_cli_test(NAME rgbd.${_name} EXIT 2 STDERR "${_err}"
+    ARGS kdata --rgb ${_rd}/rgbd_colour.png --depth ${_rd}/${_depth} --camera ${_rd}/${_cam})
+endforeach()
 kpo_cli_test(NAME rgbd.height_with_rgbd_camera EXIT 2 STDERR "--depth is required with an RGB-D camera file"
   ARGS kdata --rgb ${_rd}/rgbd_colour.png --height ${_rd}/rgbd_depth.png
        --camera ${_rd}/rgbd_camera.json)

@@ -1,8 +1,10 @@
 // The RGB-D front end (docs/vision.md#rgbd): the pinhole camera model, the table plane fit, the
 // frame checks, and the whole chain from a simulated oblique camera (kpo/sim/rgbd_renderer.hpp)
-// to exact P-data. The acceptance count (≥ 500 frames) is example 23.
+// to exact P-data. The acceptance count (≥ 500 frames) is example 24.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -11,6 +13,7 @@
 #include "kpo/geometry/kdata_to_pdata.hpp"
 #include "kpo/sim/rgbd_renderer.hpp"
 #include "kpo/sim/rope_generator.hpp"
+#include "kpo/sim/rope_renderer.hpp"
 #include "kpo/vision/pinhole_camera.hpp"
 #include "kpo/vision/pipeline.hpp"
 #include "kpo/vision/plane_fit.hpp"
@@ -241,4 +244,56 @@ TEST_CASE("simulated oblique RGB-D frames give the exact P-data, the plane corre
     }
   }
   CHECK(run == frames);
+}
+
+// Regression: the no-data cells (occlusion shadows behind strands, the wedge beside a crossing's
+// upper strand) took the colour of the pixel looking at them at a fill height — the strand in
+// front — so at tilts above 25° a strand widened into its shadow, joined its neighbour, and the
+// frame was rejected ("3 branches meet there"). They now take the colour of what lies beyond the
+// shadow (or the table's), never that of the surface standing in front of them.
+TEST_CASE("no-data cells behind strands seen from 30-35 degrees get the table's colour",
+          "[vision][rgbd][render][regression]") {
+  kpo::rgbd_workspace ws;
+  for (int i = 0; i < 3; ++i) {
+    const double tilt = (30 + 2.5 * i) * deg;
+    const kpo::pinhole_camera cam = tilted(tilt, 0.7, 0.8 + 2.1 * i);
+    const kpo::table_grid grid =
+        kpo::rgbd_work_area(cam, Eigen::Vector2d::Zero(), 4.0 / 3.0, 0.3, 0.001);
+    kpo::rope_generator_config cfg;
+    cfg.crossings = 1 + i % 2;
+    cfg.rope_radius = 0.007;
+    const auto g = kpo::try_generate_rope(grid.cam, grid.width, grid.height, cfg,
+                                          60 + static_cast<unsigned>(i));
+    REQUIRE(g);
+    const kpo::rgbd_rendered f = kpo::rgbd_renderer(cam, {}, &ws.rays).render(g->centreline, 3);
+    const kpo::rgbd_result r = kpo::rgbd_to_frame(f.view(), cam, grid, {}, ws);
+    // The rope's true footprint on the grid.
+    kpo::render_config rc;
+    rc.width = grid.width;
+    rc.height = grid.height;
+    const kpo::image_u8 truth = kpo::rope_renderer(grid.cam, rc).render(g->centreline, 1).rope_mask;
+    int far = 0, rope_coloured = 0;
+    for (int y = 0; y < grid.height; ++y)
+      for (int x = 0; x < grid.width; ++x) {
+        if (r.coverage(x, y) != 0) continue;
+        bool near = false;  // within 2 cells of the true footprint
+        for (int dy = -2; dy <= 2 && !near; ++dy)
+          for (int dx = -2; dx <= 2 && !near; ++dx)
+            near = truth.contains(x + dx, y + dy) && truth(x + dx, y + dy) != 0;
+        if (near) continue;
+        ++far;
+        int d = 0;
+        for (int c = 0; c < 3; ++c)
+          d = std::max(d, std::abs(int{r.top_down.rgb(x, y, c)} -
+                                   int{r.table_rgb[static_cast<std::size_t>(c)]}));
+        rope_coloured += d > 40;
+      }
+    CAPTURE(i, tilt / deg, far, rope_coloured);
+    CHECK(far > 500);  // the shadows are there
+    CHECK(rope_coloured < far / 200);
+    kpo::pipeline_options opt;
+    opt.start = g->truth_kdata.points.front().table;
+    CHECK(kpo::kdata_to_pdata(kpo::extract_kdata(r.top_down.view(), grid.cam, opt)) ==
+          g->truth_pdata);
+  }
 }

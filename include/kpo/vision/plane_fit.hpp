@@ -104,8 +104,10 @@ inline double median_of(std::vector<double>& v) {
 /// Fits the table plane to `points` (nominal table frame, metres) whose depths along the
 /// optical axis are `depths` (same size; they set the noise model σ(z) = a·z²).
 ///
-/// 1. RANSAC: `iterations` planes through three random points of a subsample of at most
-///    `max_points`, each scored by the points within `ransac_threshold`; the best kept.
+/// 1. RANSAC: planes through three random points of a subsample of at most `max_points`, each
+///    scored by the points within `ransac_threshold`; the best kept. At most `iterations`
+///    hypotheses, fewer once the best plane's inlier share w makes a miss unlikely
+///    ((1 − w³)^k < 10⁻⁶, at least 16).
 /// 2. Least squares: three rounds of a total-least-squares plane through the current inliers,
 ///    the noise model a = 1.4826 · median(|residual| / z²) of those inliers, and new inliers
 ///    |residual| < max(`min_threshold`, `inlier_sigmas` · a · z²), over all points.
@@ -115,7 +117,7 @@ inline double median_of(std::vector<double>& v) {
 /// @throws invalid_image ("no table: …") when there are fewer than `min_points` points, the
 /// best plane holds less than `min_inlier_fraction` of them, or it is tilted more than
 /// `max_tilt` or shifted more than `max_offset` from the nominal table (z = 0).
-/// Complexity: O(iterations · max_points + points).
+/// Complexity: O(hypotheses · max_points + points).
 [[nodiscard]] inline table_plane fit_table_plane(const std::vector<Eigen::Vector3d>& points,
                                                  const std::vector<double>& depths,
                                                  const plane_fit_options& o = {}) {
@@ -132,11 +134,15 @@ inline double median_of(std::vector<double>& v) {
                                  std::to_string(std::max(3, o.min_points)) + " are needed)");
   // The RANSAC subsample: every k-th point.
   const std::size_t step = std::max<std::size_t>(1, n / static_cast<std::size_t>(o.max_points));
-  std::vector<std::size_t> sample;
-  for (std::size_t i = 0; i < n; i += step) sample.push_back(i);
-  std::vector<double> zs;
-  zs.reserve(sample.size());
-  for (std::size_t i : sample) zs.push_back(depths[i]);
+  // Copied contiguously (x, y, z rows), so that scoring a hypothesis is one vectorisable pass.
+  std::vector<double> sx, sy, sz, zs;
+  for (std::size_t i = 0; i < n; i += step) {
+    sx.push_back(points[i].x());
+    sy.push_back(points[i].y());
+    sz.push_back(points[i].z());
+    zs.push_back(depths[i]);
+  }
+  const std::size_t m = sx.size();
   const double z_med = detail::median_of(zs);
   const double t = o.ransac_threshold > 0 ? o.ransac_threshold : std::max(0.002, 0.005 * z_med);
 
@@ -144,10 +150,15 @@ inline double median_of(std::vector<double>& v) {
   Eigen::Vector3d best_n = Eigen::Vector3d::UnitZ();
   double best_d = 0;
   std::size_t best_count = 0;
-  for (int it = 0; it < o.iterations; ++it) {
-    const Eigen::Vector3d& a = points[sample[rng.index(sample.size())]];
-    const Eigen::Vector3d& b = points[sample[rng.index(sample.size())]];
-    const Eigen::Vector3d& c = points[sample[rng.index(sample.size())]];
+  // Adaptive stop: after k hypotheses, the chance that none was drawn from three inliers of the
+  // best plane so far (inlier share w) is (1 − w³)^k; stop once it is below 10⁻⁶ (w = 0.5:
+  // 104 hypotheses; w = 0.8: 20), never before 16, never after `iterations`.
+  int needed = o.iterations;
+  const auto at = [&](std::size_t j) { return Eigen::Vector3d(sx[j], sy[j], sz[j]); };
+  for (int it = 0; it < std::min(o.iterations, needed); ++it) {
+    const Eigen::Vector3d a = at(rng.index(m));
+    const Eigen::Vector3d b = at(rng.index(m));
+    const Eigen::Vector3d c = at(rng.index(m));
     Eigen::Vector3d nn = (b - a).cross(c - a);
     const double len = nn.norm();
     if (!(len > 1e-12)) continue;
@@ -156,11 +167,20 @@ inline double median_of(std::vector<double>& v) {
     if (std::acos(std::clamp(nn.z(), -1.0, 1.0)) > o.max_tilt) continue;  // not a table
     const double d = nn.dot(a);
     std::size_t count = 0;
-    for (std::size_t i : sample)
-      if (std::abs(nn.dot(points[i]) - d) < t) ++count;
-    if (count > best_count) best_count = count, best_n = nn, best_d = d;
+    const double nx = nn.x(), ny = nn.y(), nz = nn.z();
+    for (std::size_t j = 0; j < m; ++j)
+      count += static_cast<std::size_t>(std::abs(nx * sx[j] + ny * sy[j] + nz * sz[j] - d) < t);
+    if (count > best_count) {
+      best_count = count, best_n = nn, best_d = d;
+      const double w = static_cast<double>(count) / static_cast<double>(m);
+      const double miss = 1 - w * w * w;
+      if (miss < 1e-12)
+        needed = 16;
+      else
+        needed = std::max(16, static_cast<int>(std::ceil(std::log(1e-6) / std::log(miss))));
+    }
   }
-  const double frac = static_cast<double>(best_count) / static_cast<double>(sample.size());
+  const double frac = static_cast<double>(best_count) / static_cast<double>(m);
   if (best_count == 0 || frac < o.min_inlier_fraction)
     detail::raise<invalid_image>(
         "no table: the largest plane within " + plane_number(o.max_tilt * 180 / std::numbers::pi) +

@@ -153,12 +153,18 @@ struct rgbd_options {
   int smoothing = 1;
   double smoothing_sigmas = 2.5;
   double footprint = 1.25;  ///< each pixel is splatted as its footprint scaled by this
-  /// The height (m) at which cells without data are looked up in the colour image (step 5);
-  /// negative = automatic: `fill_fraction` × the median height of the points above the table
-  /// (0.7: chosen on simulated frames 0–299 of example 23 from 0.5, 0.7 and 0.9; lower
-  /// widens a strand into its shadow, higher thins a lower strand under a crossing).
+  /// The height (m) of the ray test of the cells without data (step 5): a cell whose ray at
+  /// this height passes it and meets something farther is table. Negative = automatic:
+  /// `fill_fraction` × the median height of the points above the table (0.7 ≈ 1.3 rope radii:
+  /// above a tube's edge, below its top).
   double fill_height = -1;
   double fill_fraction = 0.7;
+  /// The incidence (rad) beyond which the sensor gives no depth on a strand's flank; sets how
+  /// far a strand is continued over the no-data cells on its side away from the camera (step 5):
+  /// r·(1 − sin(flank_incidence − θ)). 90°: only the part a tube hides itself, r·(1 − cos θ)
+  /// (chosen on frames 1000–1499 over 75°, the simulated sensor's own limit, which widened the
+  /// upper strands of crossings into their shadows).
+  double flank_incidence = 90 * 3.14159265358979323846 / 180;
   /// Optional: pixels (255) left out of the plane fit, e.g. a known rope mask. Empty: none.
   view_u8 exclude;
 };
@@ -185,6 +191,7 @@ struct rgbd_workspace {
   std::vector<double> point_depth;
   std::vector<float> top;
   std::vector<Eigen::Vector3f> corner_dirs;
+  std::vector<std::uint8_t> fill_state;
 };
 
 namespace detail {
@@ -199,6 +206,142 @@ inline float depth_metres(const rgbd_view& f, const pinhole_camera& cam, int u, 
 }
 }  // namespace detail
 
+namespace detail {
+
+// Step 5 of `rgbd_to_frame`: the colour of the grid cells nothing was splatted on.
+//  a. Small holes (at least 5 of the 8 neighbours have data): the mean colour of the neighbours
+//     of the majority class (rope: height above half the fill height; table: the others).
+//  b. The ray test: the pixel looking at the cell's point at the fill height. If the depth there
+//     is farther than that point, the ray passed the cell above the table without meeting
+//     anything: no rope there, the table's colour. Nearer (something stands in front: an
+//     occlusion shadow, or the cell is inside a tube), no depth, or as far: undecided.
+//  c. Undecided cells take the colour of the first cell with data or decided as table beyond
+//     them, walking away from the camera across the table (the direction an occlusion shadow
+//     extends): a shadow behind a strand ends on the table and gets its colour; a lower strand
+//     hidden under a crossing's upper strand re-emerges beyond the shadow and continues through
+//     it. Off the grid or outside the image: the table's colour.
+template <class = void>
+void fill_no_data(rgbd_result& res, const pinhole_camera& cam,
+                  const table_grid& grid, const float* depth, double fill_h, const rgbd_options& o,
+                  rgbd_workspace& ws) {
+  const int gw = grid.width, gh = grid.height, w = cam.width(), h = cam.height();
+  const std::size_t gn = static_cast<std::size_t>(gw) * static_cast<std::size_t>(gh);
+  std::uint8_t* rgb = res.top_down.rgb.data();
+  std::uint16_t* hv = res.top_down.height.data();
+  const std::uint8_t* cov = res.coverage.data();
+  const std::uint8_t* table = res.table_rgb.data();
+  // state: 0 data, 1 table (decided), 2 undecided, 3 hole filled from its neighbours
+  std::vector<std::uint8_t>& state = ws.fill_state;
+  state.assign(gn, 0);
+  const auto idx = [gw](int x, int y) {
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(gw) + static_cast<std::size_t>(x);
+  };
+  const auto paint = [rgb](std::size_t i, const std::uint8_t* c) {
+    rgb[3 * i] = c[0];
+    rgb[3 * i + 1] = c[1];
+    rgb[3 * i + 2] = c[2];
+  };
+  const std::uint16_t rope_level = grid.cam.height_value(0.5 * fill_h);
+  const Eigen::Isometry3d to_camera = res.camera_in_table.inverse();
+  const double a = std::max(res.plane.noise_a, 1e-4);
+  for (int y = 0; y < gh; ++y)
+    for (int x = 0; x < gw; ++x) {
+      const std::size_t i = idx(x, y);
+      if (cov[i] != 0) continue;
+      hv[i] = 0;
+      // a. a small hole
+      int n_rope = 0, n_table = 0;
+      std::array<int, 3> sum_rope{0, 0, 0}, sum_table{0, 0, 0};
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          if ((dx == 0 && dy == 0) || xx < 0 || yy < 0 || xx >= gw || yy >= gh) continue;
+          const std::size_t j = idx(xx, yy);
+          if (cov[j] == 0) continue;
+          const bool rope = hv[j] > rope_level;
+          (rope ? n_rope : n_table)++;
+          std::array<int, 3>& acc = rope ? sum_rope : sum_table;
+          for (std::size_t c = 0; c < 3; ++c) acc[c] += rgb[3 * j + c];
+        }
+      if (n_rope + n_table >= 5) {
+        const bool rope = n_rope > n_table;
+        const int cnt = rope ? n_rope : n_table;
+        const std::array<int, 3>& acc = rope ? sum_rope : sum_table;
+        const std::uint8_t c[3] = {static_cast<std::uint8_t>(acc[0] / cnt),
+                                   static_cast<std::uint8_t>(acc[1] / cnt),
+                                   static_cast<std::uint8_t>(acc[2] / cnt)};
+        paint(i, c);
+        state[i] = 3;
+        continue;
+      }
+      // b. the ray test
+      const Eigen::Vector2d t = grid.cam.to_table(Eigen::Vector2d(x, y));
+      const Eigen::Vector3d pc = to_camera * Eigen::Vector3d(t.x(), t.y(), fill_h);
+      state[i] = 1;
+      if (!(pc.z() > 0)) continue;
+      const Eigen::Vector2d px = cam.project(pc);
+      const long u = std::lround(px.x()), v = std::lround(px.y());
+      if (u < 0 || v < 0 || u >= w || v >= h) continue;  // outside the image: the table
+      const float zo = depth[static_cast<std::size_t>(v) * static_cast<std::size_t>(w) +
+                             static_cast<std::size_t>(u)];
+      const double tol = std::max(o.plane.min_threshold, 2.5 * a * pc.z() * pc.z());
+      if (!(zo > 0 && static_cast<double>(zo) > pc.z() + tol)) state[i] = 2;
+    }
+  // c. undecided cells: walk away from the camera to the first cell with data or table.
+  const Eigen::Vector2d eye = grid.cam.to_pixel(res.camera_in_table.translation().head<2>());
+  const int max_steps = 2 * (gw + gh);
+  const double s = grid.cam.meters_per_pixel();
+  const double eye_z = std::max(1e-3, res.camera_in_table.translation().z());
+  const double r_est = fill_h / o.fill_fraction / 1.8;  // median height of a tube ≈ 1.8 r
+  for (int y = 0; y < gh; ++y)
+    for (int x = 0; x < gw; ++x) {
+      const std::size_t i = idx(x, y);
+      if (state[i] == 0 || state[i] == 3) continue;
+      const std::uint8_t* col = table;
+      if (state[i] == 2) {
+        Eigen::Vector2d d = Eigen::Vector2d(x, y) - eye;
+        const double len = d.norm();
+        if (len > 0.5) {
+          d *= 0.7 / len;
+          // The far flank of a tube: its points seen at more than `flank_incidence` give no
+          // depth, so the rope ends short of its true edge by up to r·(1 − sin(φ − θ)) on the
+          // side away from the camera (θ: the ray's angle from the vertical). A rope cell that
+          // near towards the camera continues over the cell.
+          const double theta = std::atan(len * s / eye_z);
+          const double flank =
+              r_est * (1 - std::sin(std::max(0.0, o.flank_incidence - theta))) / s;
+          Eigen::Vector2d q(x, y);
+          for (int k = 1; 0.7 * k <= flank; ++k) {
+            q -= d;
+            const long qx = std::lround(q.x()), qy = std::lround(q.y());
+            if (qx < 0 || qy < 0 || qx >= gw || qy >= gh) break;
+            const std::size_t j = idx(static_cast<int>(qx), static_cast<int>(qy));
+            if (state[j] == 1 || ((state[j] == 0 || state[j] == 3) && hv[j] <= rope_level)) break;
+            if (state[j] == 0 && hv[j] > rope_level) {
+              col = rgb + 3 * j;
+              break;
+            }
+          }
+          q = Eigen::Vector2d(x, y);
+          for (int k = 0; col == table && k < max_steps; ++k) {
+            q += d;
+            const long qx = std::lround(q.x()), qy = std::lround(q.y());
+            if (qx < 0 || qy < 0 || qx >= gw || qy >= gh) break;
+            const std::size_t j = idx(static_cast<int>(qx), static_cast<int>(qy));
+            if (state[j] == 1) break;
+            if (state[j] == 0 || state[j] == 3) {
+              col = rgb + 3 * j;
+              break;
+            }
+          }
+        }
+      }
+      paint(i, col);
+    }
+}
+
+}  // namespace detail
+
 /// Turns one RGB-D frame into the top-down frame of the pipeline on `grid`.
 ///
 /// 1. Depth → points in the camera file's table frame (p = pose · z·(x, y, 1), with (x, y) the
@@ -211,11 +354,12 @@ inline float depth_metres(const rgbd_view& f, const pinhole_camera& cam, int u, 
 ///    centres lie in that quadrilateral (scaled by `footprint`) take the pixel's colour and
 ///    height unless a higher point is there already (the top surface wins, as in a top-down
 ///    view). A footprint smaller than a cell lands in the cell under its point.
-/// 5. Cells nothing landed on are no data: height 0 (which stage 9 of the pipeline ignores),
-///    and the colour of the pixel that looks at the cell's point at `fill_height` (what stands
-///    in front of an occluded cell — so that a strand hidden under a crossing's upper strand
-///    stays joined to it in stage 1's mask — or the surface itself where only the depth was
-///    missing); cells outside the image get the table's median colour (`table_rgb`).
+/// 5. Cells nothing landed on are no data: height 0 (which stage 9 of the pipeline ignores);
+///    their colour comes only from what the camera saw (`detail::fill_no_data`): small holes
+///    from their neighbours of the same class; cells whose ray at `fill_height` passes them and
+///    meets something farther are table (`table_rgb`); the others take the colour of the first
+///    cell with data beyond them, away from the camera (a shadow behind a strand ends on the
+///    table; a lower strand hidden under a crossing re-emerges beyond it).
 ///
 /// @throws invalid_image for a frame that does not fit its camera (`validate_rgbd`), a bad grid,
 /// or a frame without a table (`fit_table_plane`'s "no table: …").
@@ -424,11 +568,10 @@ inline float depth_metres(const rgbd_view& f, const pinhole_camera& cam, int u, 
         if (x >= 0 && y >= 0 && x < gw && y < gh) put(x, y);
       }
     }
-  // 5. no data. The colour of a cell the camera did not see is that of the pixel looking at
-  // the cell's point at `fill_height` — what stands in front of it, if anything, or the table
-  // when the depth was merely missing; outside the image, the table's colour. Heights stay 0.
+  // 5. no data. Heights stay 0 (stage 9 ignores them); only the colour is chosen, from what
+  // the camera did see, never from a surface standing in front of the cell.
   double fill_h = o.fill_height;
-  if (!(fill_h >= 0)) {  // automatic: half the median height of the points above the table
+  if (!(fill_h >= 0)) {  // automatic: a share of the median height of the points above the table
     std::vector<double> hs;
     for (std::size_t i = 0; i < ws.points.size(); ++i) {
       const double hh = res.plane.height_of(ws.points[i]);
@@ -437,25 +580,7 @@ inline float depth_metres(const rgbd_view& f, const pinhole_camera& cam, int u, 
     fill_h = o.fill_fraction * detail::median_of(hs);
   }
   res.fill_height = fill_h;
-  const Eigen::Isometry3d to_camera = pose.inverse();
-  for (int y = 0; y < gh; ++y)
-    for (int x = 0; x < gw; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(gw) +
-                            static_cast<std::size_t>(x);
-      if (cov[i] != 0) continue;
-      hv[i] = 0;
-      const Eigen::Vector2d t = grid.cam.to_table(Eigen::Vector2d(x, y));
-      const Eigen::Vector3d pc = to_camera * Eigen::Vector3d(t.x(), t.y(), fill_h);
-      const std::uint8_t* col = res.table_rgb.data();
-      if (pc.z() > 0) {
-        const Eigen::Vector2d px = cam.project(pc);
-        const long u = std::lround(px.x()), v = std::lround(px.y());
-        if (u >= 0 && v >= 0 && u < w && v < h) col = &f.rgb(static_cast<int>(u), static_cast<int>(v), 0);
-      }
-      rgb[3 * i] = col[0];
-      rgb[3 * i + 1] = col[1];
-      rgb[3 * i + 2] = col[2];
-    }
+  detail::fill_no_data(res, cam, grid, depth, fill_h, o, ws);
   return res;
 }
 
