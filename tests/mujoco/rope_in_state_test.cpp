@@ -79,7 +79,7 @@ TEST_CASE("mujoco rope in state: a state it cannot lay out is a named error", "[
   small.area = {0.5, 0.6, -0.05, 0.05};
   CHECK_THROWS_AS(random_rope_in_state(small, overhand_demonstration().states[1].p, 1),
                   invalid_input);
-  // The default rope's 25 mm links cannot follow the overhand's crossings.
+  // 32 links of 25 mm (not the default 64 of 12.5 mm) cannot follow the overhand's crossings.
   mujoco_world_config coarse = c;
   coarse.rope.links = 32;
   CHECK_THROWS_WITH(random_rope_in_state(coarse, overhand_demonstration().states.back().p, 1),

@@ -10,8 +10,18 @@
 using namespace kpo;
 using namespace kpo::test_mj;
 
+namespace {
+// The default arms with a short, coarse rope: the cases about the arms alone need no knot-fine
+// rope, and each simulated second of the default 64 links costs several times more.
+mujoco_world_config arms_world() {
+  mujoco_world_config c;
+  c.rope.links = 16;
+  return c;
+}
+}  // namespace
+
 TEST_CASE("mujoco world: the arms' tool frames equal the PA10 forward kinematics", "[mujoco]") {
-  mujoco_world w;
+  mujoco_world w(arms_world());
   for (arm_id a : {arm_id::main, arm_id::helper}) {
     const pa10& kin = w.kinematics(a);
     CHECK((w.tool_pose(a).matrix() - kin.forward(w.joints(a)).matrix()).cwiseAbs().maxCoeff() <
@@ -63,7 +73,7 @@ TEST_CASE("mujoco world: bad configurations are named errors", "[mujoco]") {
 
 TEST_CASE("mujoco world: a trajectory off the present joints or past a limit is refused",
           "[mujoco]") {
-  mujoco_world w;
+  mujoco_world w(arms_world());
   joint_trajectory t = joint_move(w, arm_id::main, pa10::joint_vector::Constant(0.2));
   t.q[0](2) += 0.1;
   const motion_result r = w.execute(arm_id::main, t);
@@ -78,7 +88,7 @@ TEST_CASE("mujoco world: a trajectory off the present joints or past a limit is 
 }
 
 TEST_CASE("mujoco world: a hand driven into the table is a collision", "[mujoco]") {
-  mujoco_world w;
+  mujoco_world w(arms_world());
   const arm_id a = arm_id::main;
   REQUIRE(w.execute(a, joint_move(w, a, ready(w, a, {0.5, 0.25, 0.05}, 0.0))).ok());
   const motion_result r = w.execute(a, line_path(w, a, {{0.5, 0.25, -0.02}}, 0.0, 0.05));

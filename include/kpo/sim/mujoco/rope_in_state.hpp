@@ -150,8 +150,8 @@ namespace kpo {
 /// - a state of one of `sources` with that P-data: its centreline, by `place_rope_layout`;
 /// - a state of a bundled demonstration (overhand, figure-eight, tucked overhand): its layout
 ///   by `place_rope_layout` (scaled from the bundled 3.46 m rope to the world's; a knot needs
-///   links of at most about 1.5 diameters, e.g. 64 links on the default 0.8 m rope: with the
-///   default 32 links its crossings come too close for the links to follow and it throws).
+///   links of at most about 1.5 diameters, e.g. the default 64 links on the 0.8 m rope: with
+///   32 links (25 mm) its crossings come too close for the links to follow and it throws).
 /// Pass e.g. a `random_demonstration` made with `world_demonstration_options(c)` as a source to
 /// reach its states. Reproducible in `seed`.
 /// @throws invalid_input for a state none of these lays out in the world ("no layout of …").
