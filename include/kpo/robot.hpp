@@ -12,3 +12,4 @@
 #include "kpo/robot/recording_backend.hpp"
 #include "kpo/robot/serial_chain.hpp"
 #include "kpo/robot/srs_ik.hpp"
+#include "kpo/robot/trajectory.hpp"

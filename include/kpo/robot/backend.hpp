@@ -8,7 +8,7 @@
 #include <concepts>
 #include <string>
 
-#include "kpo/robot/joint_path.hpp"
+#include "kpo/robot/trajectory.hpp"
 
 namespace kpo {
 

@@ -24,12 +24,14 @@
 #include "kpo/robot/ik_result.hpp"
 #include "kpo/robot/pa10.hpp"
 #include "kpo/robot/srs_ik.hpp"
+#include "kpo/robot/trajectory.hpp"
 
 namespace kpo {
 
 /// The hand pose for a table-top grasp (thesis §4.1.2 `graspRope(x, y, z, θ)`): tool z axis
 /// pointing down (−z of the reference frame), tool x axis along the rope direction `yaw`
 /// [rad] in the table plane; `Rz(yaw)·Rx(π)`.
+template <class = void>
 [[nodiscard]] inline Eigen::Isometry3d hand_down_pose(const Eigen::Vector3d& position, double yaw) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
@@ -83,15 +85,6 @@ struct joint_path_options {
   std::size_t starts_per_interval = 1;
 };
 
-/// A joint trajectory of an arm with any number of joints: joints at increasing times, moving
-/// linearly in joint space between samples (`q[k](j)` is joint j at sample k, `q[k].size()` the
-/// joint count). `waypoints[i]` is the sample index of input pose i.
-struct joint_trajectory {
-  std::vector<double> time;        ///< [s], time[0] = 0
-  std::vector<Eigen::VectorXd> q;  ///< [rad]
-  std::vector<std::size_t> waypoints;
-};
-
 /// The answer of `plan_joint_path`.
 struct joint_path_result {
   /// `success`, or why no continuous in-limit trajectory exists from any start: `unreachable`
@@ -128,6 +121,7 @@ struct joint_path_report {
 namespace detail {
 
 // Rotation of `r` about its own z axis (swing–twist decomposition), in (−π, π].
+template <class = void>
 inline double twist_about_z(const Eigen::Matrix3d& r) {
   const Eigen::Quaterniond q(r);
   double a = 2.0 * std::atan2(q.z(), q.w());
@@ -136,6 +130,7 @@ inline double twist_about_z(const Eigen::Matrix3d& r) {
   return a;
 }
 
+template <class = void>
 inline void check_rigid_pose(const Eigen::Isometry3d& t, std::size_t i) {
   const Eigen::Matrix3d r = t.linear();
   if (!t.matrix().allFinite() ||
@@ -147,6 +142,7 @@ inline void check_rigid_pose(const Eigen::Isometry3d& t, std::size_t i) {
 
 // The path through `poses` sampled at the options' spacing (linear position, slerp rotation),
 // and the sample index of every pose.
+template <class = void>
 inline std::pair<std::vector<Eigen::Isometry3d>, std::vector<std::size_t>> sample_path(
     std::span<const Eigen::Isometry3d> poses, const joint_path_options& opt) {
   std::vector<Eigen::Isometry3d> samples{poses[0]};
@@ -172,6 +168,7 @@ inline std::pair<std::vector<Eigen::Isometry3d>, std::vector<std::size_t>> sampl
 }
 
 // Times from the speeds: each sample step lasts max_i |Δq_i| / (speed_scale·max_speed_i).
+template <class = void>
 inline void time_from_speeds(joint_trajectory& tr, const Eigen::VectorXd& vmax,
                              const joint_path_options& opt) {
   tr.time.assign(tr.q.size(), 0.0);
@@ -200,6 +197,7 @@ inline void check_path_options(const joint_path_options& opt) {
 // Shifts the joints that turn a full turn or more by whole turns (half turns for joint 7 with a
 // symmetric yaw) so that their whole excursion along `qs` fits the limits, centred; false when
 // it cannot fit.
+template <class = void>
 inline bool fit_full_turn_joints(std::vector<Eigen::Matrix<double, 7, 1>>& qs,
                                  const Eigen::Matrix<double, 7, 1>& lo,
                                  const Eigen::Matrix<double, 7, 1>& hi, bool symmetric_yaw) {
@@ -241,6 +239,7 @@ inline bool fit_full_turn_joints(std::vector<Eigen::Matrix<double, 7, 1>>& qs,
 /// Cost: O(candidates · samples) closed-form solves (≈ 20 · path length / 5 mm · 2 µs).
 /// @throws invalid_kinematics for an empty path, a non-rigid pose (names its index) or
 ///   unusable options.
+template <class = void>
 [[nodiscard]] inline joint_path_result plan_joint_path_reference(
     const pa10& arm, std::span<const Eigen::Isometry3d> poses, const joint_path_options& opt = {}) {
   using vec7 = Eigen::Matrix<double, 7, 1>;
@@ -379,6 +378,7 @@ class joint_path_search {
 
   /// @throws invalid_kinematics for an empty path, a non-rigid pose (names its index),
   ///   unusable options or a malformed start.
+  template <class = void>
   joint_path_search(const pa10& arm, std::span<const Eigen::Isometry3d> poses,
                     const joint_path_options& opt = {})
       : arm_(&arm), opt_(opt) {
@@ -409,6 +409,7 @@ class joint_path_search {
   /// The next start candidate's path, if it reaches every pose within the limits (`status`
   /// success, timed, waypoints set); else a failure result naming the furthest waypoint any
   /// candidate reached. nullopt when every candidate has been tried.
+  template <class = void>
   [[nodiscard]] std::optional<joint_path_result> next() {
     while (next_ < starts_.size()) {
       const vec7 q0 = starts_[next_++].q;
@@ -445,6 +446,7 @@ class joint_path_search {
 
   /// The answer when no candidate gave a path: `unreachable` / `singular` for the first pose,
   /// else `joint_limits` with the furthest waypoint reached.
+  template <class = void>
   [[nodiscard]] joint_path_result failure() const {
     joint_path_result out;
     out.status = first_status_ != ik_status::success ? first_status_ : ik_status::joint_limits;
@@ -461,6 +463,7 @@ class joint_path_search {
     double key = 0;
   };
 
+  template <class = void>
   void make_starts() {
     const srs_ik& ik = arm_->analytic();
     const Eigen::Isometry3d& first = samples_[0];
@@ -505,6 +508,7 @@ class joint_path_search {
                      [](const start& a, const start& b) { return a.key < b.key; });
   }
 
+  template <class = void>
   void add(const vec7& q) {
     for (const start& s : starts_)
       if ((s.q - q).cwiseAbs().maxCoeff() < 1e-6) return;
@@ -515,6 +519,7 @@ class joint_path_search {
   }
 
   // Does FK of q agree with sample k within the tolerances (with the symmetric grip's half turn)?
+  template <class = void>
   bool agrees(const vec7& q, std::size_t k) const {
     const Eigen::Isometry3d f = arm_->forward(q);
     const Eigen::Isometry3d& s = samples_[k];
@@ -529,6 +534,7 @@ class joint_path_search {
   }
 
   // Tracks the samples from q0 into qs_; the first sample not reached (samples_.size() when all).
+  template <class = void>
   std::size_t track(const vec7& q0) {
     const srs_ik& ik = arm_->analytic();
     srs_ik_options o;
@@ -610,6 +616,7 @@ class joint_path_search {
 /// the first candidate, typically the only one tracked (docs/manipulation.md#speed).
 /// @throws invalid_kinematics for an empty path, a non-rigid pose (names its index) or
 ///   unusable options.
+template <class = void>
 [[nodiscard]] inline joint_path_result plan_joint_path(const pa10& arm,
                                                        std::span<const Eigen::Isometry3d> poses,
                                                        const joint_path_options& opt = {}) {
@@ -658,6 +665,7 @@ class joint_path_search {
 /// Cost: O(total joint travel / 2°) forward kinematics.
 /// @throws invalid_kinematics if the trajectory's sizes disagree, times decrease, or a joint
 ///   vector is malformed.
+template <class = void>
 [[nodiscard]] inline joint_path_report check_joint_path(
     const pa10& arm, const joint_trajectory& trajectory,
     std::span<const Eigen::Isometry3d> poses = {}) {
