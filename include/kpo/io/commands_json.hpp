@@ -24,6 +24,7 @@
 namespace kpo {
 
 /// `{"x": …, "y": …, "z": …, "theta": …}`.
+template <class = void>
 [[nodiscard]] inline nlohmann::ordered_json rope_point_to_json(const rope_point& p) {
   nlohmann::ordered_json j;
   j["x"] = p.position.x();
@@ -35,6 +36,7 @@ namespace kpo {
 
 /// Parses `rope_point_to_json`'s form; `where` names the object in messages.
 /// @throws invalid_command naming the field.
+template <class = void>
 [[nodiscard]] inline rope_point rope_point_from_json(const nlohmann::json& j, const std::string& where) {
   using detail::json_field;
   using detail::json_number;
@@ -48,6 +50,7 @@ namespace kpo {
 
 /// One command: `{"arm": "main"|"helper", "cmd": …}` with P's fields for grasp and move, `"dz"`
 /// for lift.
+template <class = void>
 [[nodiscard]] inline nlohmann::ordered_json command_to_json(const robot_command& c) {
   nlohmann::ordered_json j;
   j["arm"] = to_string(arm_of(c));
@@ -67,6 +70,7 @@ namespace kpo {
 /// Parses one command; `where` names it in messages ("commands[3]").
 /// @throws invalid_command naming the field, an unknown arm or command name, or a malformed
 ///   value (`validate_command`).
+template <class = void>
 [[nodiscard]] inline robot_command command_from_json(const nlohmann::json& j, const std::string& where,
                                                      std::size_t index = 0) {
   using detail::json_field;
@@ -99,6 +103,7 @@ namespace kpo {
 }
 
 /// A command list as a JSON array.
+template <class = void>
 [[nodiscard]] inline nlohmann::ordered_json commands_to_json(const std::vector<robot_command>& cs) {
   nlohmann::ordered_json a = nlohmann::ordered_json::array();
   for (const robot_command& c : cs) a.push_back(command_to_json(c));
@@ -106,6 +111,7 @@ namespace kpo {
 }
 
 /// Parses a JSON array of commands. @throws invalid_command naming the element and field.
+template <class = void>
 [[nodiscard]] inline std::vector<robot_command> commands_from_json(const nlohmann::json& j,
                                                                    const std::string& where = "commands") {
   if (!j.is_array()) detail::raise<invalid_command>(where + ": expected an array, got " + std::string(j.type_name()));
@@ -116,6 +122,7 @@ namespace kpo {
 }
 
 /// `{"grasp": P, "cross": P, "destination": P, "via": [P, …]}`.
+template <class = void>
 [[nodiscard]] inline nlohmann::ordered_json parameters_to_json(const robot_parameters& r) {
   nlohmann::ordered_json j;
   j["grasp"] = rope_point_to_json(r.grasp);
@@ -129,6 +136,7 @@ namespace kpo {
 /// The points of `parameters_to_json`'s form (the path is rebuilt from G, C and their θ with
 /// the default handle; the rest of `robot_parameters` is not part of the form).
 /// @throws invalid_command naming the field.
+template <class = void>
 [[nodiscard]] inline robot_parameters parameters_from_json(const nlohmann::json& j,
                                                            const std::string& where = "parameters") {
   using detail::json_field;

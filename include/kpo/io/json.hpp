@@ -4,17 +4,20 @@
 /// directions, plus file helpers.
 ///
 /// Not included by `kpo/kpo.hpp`: it needs nlohmann_json. The `to_json`/`from_json` overloads
-/// are nlohmann's ADL hooks, so `nlohmann::json j = cam;` and `j.get<kpo::kdata>()` work.
+/// are nlohmann's ADL hooks, so `nlohmann::json j = cam;` and `j.get<kpo::kdata>()` work. They
+/// are templates on the JSON type (constrained to `nlohmann::json`), and every other function
+/// here a template on a defaulted parameter, so that a unit pays for the JSON code it calls
+/// only (docs/compile-cost.md).
 #pragma once
 
 #include <cerrno>
 #include <cmath>
+#include <concepts>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -38,6 +41,7 @@ namespace detail {
 // A JSON value quoted for an error message, every byte outside printable ASCII escaped
 // (docs/limits.md): a string's own bytes in quotes, anything else as nlohmann writes it (with
 // invalid UTF-8 replaced, so that dumping cannot throw).
+template <class = void>
 inline std::string json_quote(const nlohmann::json& v) {
   if (v.is_string()) return "\"" + printable(v.get_ref<const std::string&>()) + "\"";
   return printable(v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
@@ -76,6 +80,7 @@ Eigen::Vector2d json_vec2(const nlohmann::json& v, const std::string& what) {
   return {json_number<E>(v[0], what + "[0]"), json_number<E>(v[1], what + "[1]")};
 }
 
+template <class = void>
 inline nlohmann::json vec2_json(const Eigen::Vector2d& v) {
   return nlohmann::json::array({v.x(), v.y()});
 }
@@ -121,7 +126,9 @@ auto with_file(const std::string& path, F&& f) -> decltype(f()) {
 
 /// The camera file form: `{"meters_per_pixel": s, "origin": [x, y], "height_scale": h}` plus
 /// `"homography": [[h00, h01, h02], [h10, h11, h12], [h20, h21, h22]]` (pixel→table) when set.
-inline void to_json(nlohmann::json& j, const camera& c) {
+template <class Json>
+  requires std::same_as<Json, nlohmann::json>
+void to_json(Json& j, const camera& c) {
   j = nlohmann::json{{"meters_per_pixel", c.meters_per_pixel()},
                      {"origin", detail::vec2_json(c.origin())},
                      {"height_scale", c.height_scale()}};
@@ -136,6 +143,7 @@ inline void to_json(nlohmann::json& j, const camera& c) {
 /// are required unless a `homography` is given (then they default to its scale and image of
 /// pixel (0, 0)). Unknown fields are ignored.
 /// @throws invalid_image naming the missing or malformed field, or a bad value.
+template <class = void>
 inline camera camera_from_json(const nlohmann::json& j) {
   using detail::json_field;
   const std::string w = "camera";
@@ -171,19 +179,24 @@ inline camera camera_from_json(const nlohmann::json& j) {
 }
 
 /// nlohmann's hook for `j.get<camera>()`. @throws invalid_image as `camera_from_json`.
-inline void from_json(const nlohmann::json& j, camera& c) { c = camera_from_json(j); }
+template <class Json>
+  requires std::same_as<Json, nlohmann::json>
+void from_json(const Json& j, camera& c) { c = camera_from_json(j); }
 
 // --- P-data (docs/topology.md#p-data, docs/cli.md#json-pdata) ------------------------------------
 
 /// The JSON form (docs/cli.md#json-pdata): `{"sigma": [σ(1), …, σ(n)], "attr": [attr(1), …,
 /// attr(n)]}`.
-inline void to_json(nlohmann::json& j, const pdata& p) {
+template <class Json>
+  requires std::same_as<Json, nlohmann::json>
+void to_json(Json& j, const pdata& p) {
   j = nlohmann::json{{"sigma", p.sigma_row()}, {"attr", nlohmann::json::array()}};
   for (std::uint8_t a : p.attr_row()) j["attr"].push_back(static_cast<int>(a));
 }
 
 /// Parses `{"sigma": [...], "attr": [...]}` and validates it (docs/topology.md#p-data).
 /// @throws invalid_pdata naming the missing/malformed field or the first offending column.
+template <class = void>
 inline pdata pdata_from_json(const nlohmann::json& j) {
   const std::string w = "P-data JSON";
   const auto row = [&](const char* key) {
@@ -204,7 +217,9 @@ inline pdata pdata_from_json(const nlohmann::json& j) {
 }
 
 /// nlohmann's hook for `j.get<pdata>()`. @throws invalid_pdata as `pdata_from_json`.
-inline void from_json(const nlohmann::json& j, pdata& p) { p = pdata_from_json(j); }
+template <class Json>
+  requires std::same_as<Json, nlohmann::json>
+void from_json(const Json& j, pdata& p) { p = pdata_from_json(j); }
 
 // --- K-data (docs/vision-data.md#k-data) ---------------------------------------------------------
 
@@ -213,7 +228,9 @@ inline void from_json(const nlohmann::json& j, pdata& p) { p = pdata_from_json(j
 ///   "partner": i}, …], "segments": [{"chain": [[x, y], …], "direction": [[dx, dy], …]}, …]}`.
 /// Points are 0..n+1 in rope order, segments 1..n+1 (`segments[s-1]`); `partner` is the index
 /// of the other passage of the crossing (0 for the terminals). Table positions in metres.
-inline void to_json(nlohmann::json& j, const kdata& k) {
+template <class Json>
+  requires std::same_as<Json, nlohmann::json>
+void to_json(Json& j, const kdata& k) {
   nlohmann::json pts = nlohmann::json::array();
   for (const kpoint& p : k.points)
     pts.push_back({{"kind", detail::kind_name(p.kind)},
@@ -234,6 +251,7 @@ inline void to_json(nlohmann::json& j, const kdata& k) {
 /// `validate_kdata`. `partner` may be omitted for the terminals.
 /// @throws invalid_input naming the field (e.g. "K-data JSON points[2] field \"kind\": …") or,
 /// from `validate_kdata`, the offending point or segment.
+template <class = void>
 inline kdata kdata_from_json(const nlohmann::json& j) {
   using E = invalid_input;
   const std::string w = "K-data JSON";
@@ -302,13 +320,16 @@ inline kdata kdata_from_json(const nlohmann::json& j) {
 }
 
 /// nlohmann's hook for `j.get<kdata>()`. @throws invalid_input as `kdata_from_json`.
-inline void from_json(const nlohmann::json& j, kdata& k) { k = kdata_from_json(j); }
+template <class Json>
+  requires std::same_as<Json, nlohmann::json>
+void from_json(const Json& j, kdata& k) { k = kdata_from_json(j); }
 
 // --- files --------------------------------------------------------------------------------------
 
 namespace detail {
 /// The bytes of a file, at most `max_bytes` of them. Never lets a stream exception out: a
 /// directory, an unreadable or an over-long file is an invalid_input naming the file.
+template <class = void>
 inline std::string read_text_file(const std::string& path, std::uint64_t max_bytes) {
   const std::string name = "'" + printable(path, 4096) + "'";
   errno = 0;
@@ -339,6 +360,7 @@ inline std::string read_text_file(const std::string& path, std::uint64_t max_byt
 /// Parses a JSON file of at most `json_max_file_bytes`.
 /// @throws invalid_input naming the file: cannot open or read (a directory, say), too long,
 /// or the parser's message (with the byte position) for malformed JSON.
+template <class = void>
 [[nodiscard]] inline nlohmann::json read_json_file(const std::string& path) {
   const std::string bytes = detail::read_text_file(path, json_max_file_bytes);
   try {
@@ -351,6 +373,7 @@ inline std::string read_text_file(const std::string& path, std::uint64_t max_byt
 
 /// Writes `j` to a file (pretty-printed with `indent` spaces; −1 for one line).
 /// @throws invalid_input naming the file if it cannot be written.
+template <class = void>
 inline void write_json_file(const std::string& path, const nlohmann::json& j, int indent = 2) {
   std::ofstream f(path, std::ios::binary);
   if (!f) detail::raise<invalid_input>("'" + path + "': cannot create");
@@ -360,6 +383,7 @@ inline void write_json_file(const std::string& path, const nlohmann::json& j, in
 
 /// Reads a camera file (docs/vision-data.md#camera-file).
 /// @throws invalid_image naming the file and field; invalid_input if it is not JSON.
+template <class = void>
 [[nodiscard]] inline camera read_camera(const std::string& path) {
   const nlohmann::json j = read_json_file(path);
   return detail::with_file(path, [&] { return camera_from_json(j); });
@@ -367,17 +391,20 @@ inline void write_json_file(const std::string& path, const nlohmann::json& j, in
 
 /// Writes a camera file (docs/vision-data.md#camera-file). @throws invalid_input if it cannot be
 /// written.
+template <class = void>
 inline void write_camera(const std::string& path, const camera& c) {
   write_json_file(path, nlohmann::json(c));
 }
 
 /// Reads a K-data JSON file. @throws invalid_input naming the file and the field.
+template <class = void>
 [[nodiscard]] inline kdata read_kdata(const std::string& path) {
   const nlohmann::json j = read_json_file(path);
   return detail::with_file(path, [&] { return kdata_from_json(j); });
 }
 
 /// Reads a P-data JSON file. @throws invalid_pdata naming the file and the column.
+template <class = void>
 [[nodiscard]] inline pdata read_pdata_json(const std::string& path) {
   const nlohmann::json j = read_json_file(path);
   return detail::with_file(path, [&] { return pdata_from_json(j); });

@@ -40,6 +40,7 @@ inline constexpr int plan_max_exponent = 10000;
 namespace detail {
 
 // nlohmann::json (sorted keys) → ordered_json (insertion order), recursively.
+template <class = void>
 inline nlohmann::ordered_json to_ordered(const nlohmann::json& j) {
   if (j.is_object()) {
     nlohmann::ordered_json o = nlohmann::ordered_json::object();
@@ -60,6 +61,7 @@ inline nlohmann::ordered_json to_ordered(const nlohmann::json& j) {
 }
 
 // A P-data in the field order (docs/cli.md#json-pdata): {"sigma": [...], "attr": [...]}.
+template <class = void>
 inline nlohmann::ordered_json pdata_to_ordered(const pdata& p) {
   nlohmann::ordered_json j;
   j["sigma"] = p.sigma_row();
@@ -68,12 +70,14 @@ inline nlohmann::ordered_json pdata_to_ordered(const pdata& p) {
   return j;
 }
 
+template <class = void>
 inline nlohmann::ordered_json poly_to_json(const laurent& p) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
   for (const auto& [e, c] : p.terms()) j[std::to_string(e)] = c;
   return j;
 }
 
+template <class = void>
 inline laurent poly_from_json(const nlohmann::json& j, const std::string& what) {
   if (!j.is_object())
     raise<invalid_input>(what + ": expected an object from exponent to coefficient");
@@ -95,13 +99,14 @@ inline laurent poly_from_json(const nlohmann::json& j, const std::string& what) 
       raise<invalid_input>(what + ": exponent " + k + " is beyond the limit of ±" +
                            std::to_string(plan_max_exponent) + " (docs/limits.md)");
     if (!v.is_number_integer() ||
-        (v.is_number_unsigned() && v.get<std::uint64_t>() > 9223372036854775807u))
+        (v.is_number_unsigned() && v.template get<std::uint64_t>() > 9223372036854775807u))
       raise<invalid_input>(what + "[\"" + k + "\"]: expected an integer (64-bit)");
-    terms.emplace_back(e, v.get<laurent::coefficient>());
+    terms.emplace_back(e, v.template get<laurent::coefficient>());
   }
   return laurent::from_terms(terms);
 }
 
+template <class = void>
 inline const nlohmann::json& plan_field(const nlohmann::json& j, const std::string& where,
                                         const char* key) {
   return json_field<invalid_input>(j, where, key);
@@ -109,6 +114,7 @@ inline const nlohmann::json& plan_field(const nlohmann::json& j, const std::stri
 
 // A knot summary as written ({"name", "mirror", "jones", "alexander", "determinant"}); name and
 // mirror may be null or absent.
+template <class = void>
 inline knot_summary knot_from_json(const nlohmann::json& kj, const std::string& w) {
   knot_summary k;
   k.jones = poly_from_json(plan_field(kj, w, "jones"), w + " jones");
@@ -131,6 +137,7 @@ inline knot_summary knot_from_json(const nlohmann::json& kj, const std::string& 
 }  // namespace detail
 
 /// The JSON form of a Cross move's object-level parameters.
+template <class = void>
 [[nodiscard]] inline nlohmann::ordered_json cross_to_json(const cross_parameters& c) {
   nlohmann::ordered_json j;
   j["terminal"] = to_string(c.terminal);
@@ -144,6 +151,7 @@ inline knot_summary knot_from_json(const nlohmann::json& kj, const std::string& 
 
 /// Parses the JSON form of `cross_to_json`; `where` names the object in messages.
 /// @throws invalid_input naming the field.
+template <class = void>
 [[nodiscard]] inline cross_parameters cross_from_json(const nlohmann::json& j,
                                                       const std::string& where = "cross") {
   using detail::plan_field;
@@ -177,6 +185,7 @@ inline knot_summary knot_from_json(const nlohmann::json& kj, const std::string& 
 }
 
 /// The JSON form of a knot summary (null fields for what is unknown).
+template <class = void>
 [[nodiscard]] inline nlohmann::ordered_json knot_to_json(const knot_summary& k) {
   nlohmann::ordered_json j;
   j["name"] = k.name ? nlohmann::ordered_json(*k.name) : nlohmann::ordered_json(nullptr);
@@ -189,6 +198,7 @@ inline knot_summary knot_from_json(const nlohmann::json& kj, const std::string& 
 
 /// The JSON form of a plan (see the file comment). `with_kdata`: also write each state's
 /// K-data (needed to execute the plan; large).
+template <class = void>
 [[nodiscard]] inline nlohmann::ordered_json plan_to_json(const plan& p, bool with_kdata = true) {
   nlohmann::ordered_json j;
   j["states"] = nlohmann::ordered_json::array();
@@ -231,6 +241,7 @@ struct plan_read_options {
 /// null: none); `options.verify_knot` recomputes it.
 /// @throws invalid_input (or `invalid_pdata`, `invalid_move`) naming the field, step or state,
 /// or a size beyond `plan_max_states` / `plan_max_moves_per_step`.
+template <class = void>
 [[nodiscard]] inline plan plan_from_json(const nlohmann::json& j, plan_read_options options = {}) {
   using detail::plan_field;
   const std::string w = "plan JSON";
@@ -322,6 +333,7 @@ struct plan_read_options {
 
 /// Writes `plan_to_json(p, with_kdata)` to a file (indented by 2).
 /// @throws invalid_input if the file cannot be written.
+template <class = void>
 inline void write_plan(const std::string& path, const plan& p, bool with_kdata = true) {
   std::ofstream f(path);
   if (!f) detail::raise<invalid_input>("cannot write '" + path + "'");
@@ -331,6 +343,7 @@ inline void write_plan(const std::string& path, const plan& p, bool with_kdata =
 
 /// Reads a plan file written by `write_plan` (or by `kpo plan --json`); see `plan_from_json`.
 /// @throws invalid_input naming the file and what is wrong.
+template <class = void>
 [[nodiscard]] inline plan read_plan(const std::string& path, plan_read_options options = {}) {
   const nlohmann::json j = read_json_file(path);
   return detail::with_file(path, [&] { return plan_from_json(j, options); });

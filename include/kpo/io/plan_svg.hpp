@@ -36,6 +36,7 @@ struct svg_rope {
   std::vector<std::size_t> point_at;  // index in pts of K-data point i
 };
 
+template <class = void>
 inline svg_rope svg_rope_of(const kdata& k, double spacing) {
   svg_rope r;
   if (k.points.empty()) return r;
@@ -60,6 +61,7 @@ struct svg_frame {
   }
 };
 
+template <class = void>
 inline std::string svg_polyline(const std::vector<Eigen::Vector2d>& pts, std::size_t from,
                                 std::size_t to, const svg_frame& f, const std::string& style) {
   std::string out = "<polyline fill=\"none\" " + style + " points=\"";
@@ -71,6 +73,7 @@ inline std::string svg_polyline(const std::vector<Eigen::Vector2d>& pts, std::si
 }
 
 // The piece of the thinned rope within arc distance `half` of index i.
+template <class = void>
 inline std::pair<std::size_t, std::size_t> svg_around(const std::vector<Eigen::Vector2d>& pts,
                                                       std::size_t i, double half) {
   std::size_t a = i, b = i;
@@ -90,6 +93,7 @@ inline std::pair<std::size_t, std::size_t> svg_around(const std::vector<Eigen::V
 /// circled in the state after, and the text under the panels gives the move(s) and the Cross
 /// move's parameters; the last panel names the over-closure knot. States without K-data are
 /// drawn as empty panels. Complexity: O(total chain length).
+template <class = void>
 [[nodiscard]] inline std::string plan_svg(const planning_result& result,
                                           const plan_svg_options& opt = {}) {
   using detail::svg_num;

@@ -31,12 +31,14 @@ struct kdata_svg_options {
 
 namespace detail {
 /// `v` with `decimals` digits after the point; values that would print as −0 print as 0.
+template <class = void>
 inline std::string svg_num(double v, int decimals = 2) {
   if (std::abs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0.0;
   char buf[48];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
   return buf;
 }
+template <class = void>
 inline std::string svg_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
@@ -63,6 +65,7 @@ inline std::string svg_escape(const std::string& s) {
 /// (the two labels of a crossing sit on different sides), segment numbers in brackets.
 /// @throws invalid_input if `k` is not valid K-data (`validate_kdata`), or the size is not
 /// positive.
+template <class = void>
 [[nodiscard]] inline std::string kdata_svg(const kdata& k, const camera& cam, int width, int height,
                                            const kdata_svg_options& opt = {}) {
   validate_kdata(k);
@@ -180,6 +183,7 @@ inline std::string svg_escape(const std::string& s) {
 
 /// Writes `kdata_svg(k, cam, width, height, opt)` to a file.
 /// @throws invalid_input naming the file if it cannot be written, or as `kdata_svg`.
+template <class = void>
 inline void write_kdata_svg(const std::string& path, const kdata& k, const camera& cam, int width,
                             int height, const kdata_svg_options& opt = {}) {
   const std::string svg = kdata_svg(k, cam, width, height, opt);
