@@ -25,6 +25,7 @@ namespace kpo {
 namespace detail {
 
 /// Deterministic Miller–Rabin for 32-bit n (bases 2, 3, 5, 7 suffice below 3.2·10⁹).
+template <class = void>
 [[nodiscard]] inline bool is_prime_u32(std::uint32_t n) {
   if (n < 2) return false;
   for (std::uint32_t q : {2u, 3u, 5u, 7u})
@@ -54,6 +55,7 @@ namespace detail {
 }
 
 /// The k-th largest prime below 2^31 (k = 0, 1, …), cached.
+template <class = void>
 [[nodiscard]] inline std::uint32_t modular_prime(std::size_t k) {
   static thread_local std::vector<std::uint32_t> primes;
   std::uint32_t x = primes.empty() ? 0x7FFFFFFFu : primes.back() - 2;
@@ -65,6 +67,7 @@ namespace detail {
   return primes[k];
 }
 
+template <class = void>
 [[nodiscard]] inline std::uint32_t pow_mod(std::uint64_t b, std::uint64_t e, std::uint32_t p) {
   std::uint64_t x = 1;
   b %= p;
@@ -84,6 +87,7 @@ struct alexander_entry {
 };
 
 /// Determinant mod p of the matrix rows evaluated at t, by Gaussian elimination. O(k³).
+template <class = void>
 [[nodiscard]] inline std::uint32_t det_mod(const std::vector<std::vector<alexander_entry>>& rows,
                                            std::uint32_t t, std::uint32_t p,
                                            std::vector<std::uint32_t>& work) {
@@ -123,6 +127,7 @@ struct alexander_entry {
 
 /// Coefficients (degree 0..D) mod p of the polynomial with values v[i] at x = i, by Newton's
 /// divided differences. O(D²).
+template <class = void>
 [[nodiscard]] inline std::vector<std::uint32_t> interpolate_mod(std::vector<std::uint32_t> v,
                                                                 std::uint32_t p) {
   const std::size_t n = v.size();
@@ -191,6 +196,7 @@ struct small_bigint {
 
 /// The symmetric representative in (−P/2, P/2) of the residues r[i] mod primes[i] (Garner).
 /// @throws std::overflow_error if it does not fit int64.
+template <class = void>
 [[nodiscard]] inline std::int64_t chinese_remainder(const std::vector<std::uint32_t>& r,
                                                     const std::vector<std::uint32_t>& primes) {
   const std::size_t k = r.size();
@@ -226,6 +232,7 @@ struct small_bigint {
 /// being arc n mod M; at a crossing with over arc k, incoming under arc i and outgoing j the
 /// Fox derivative row is (1−t)·x_k + t·x_i − x_j for sign + and (1−t)·x_k − x_i + t·x_j for
 /// sign − (the two conjugation directions; swapping them gives the mirror, same Δ).
+template <class = void>
 [[nodiscard]] inline std::vector<std::vector<alexander_entry>> alexander_matrix(
     const closed_diagram& d) {
   const int n = d.size(), m = d.crossings();
@@ -276,6 +283,7 @@ struct small_bigint {
 /// interpolated and Chinese-remaindered. Complexity O(M⁴ · primes) with primes ≈ 2M/31 + 1.
 /// @throws invalid_input if the diagram is virtual; std::overflow_error if a coefficient does
 /// not fit int64.
+template <class = void>
 [[nodiscard]] inline laurent alexander(const closed_diagram& d) {
   if (!d.is_classical())
     detail::raise<invalid_input>("alexander: the diagram is virtual (not planar)");
@@ -319,6 +327,7 @@ struct small_bigint {
 /// The Alexander polynomial of a knot given by some representative ±t^k·Δ(t) (KnotInfo's
 /// text, for instance), Conway-normalised: symmetric with value 1 at t = 1.
 /// @throws invalid_input if no unit multiple is symmetric with Δ(1) = 1.
+template <class = void>
 [[nodiscard]] inline laurent conway_normalised(const laurent& p) {
   if (p.is_zero()) detail::raise<invalid_input>("Alexander polynomial: zero");
   const int span = p.high_exponent() - p.low_exponent();
@@ -333,6 +342,7 @@ struct small_bigint {
 
 /// The determinant |Δ(−1)| of a classical knot diagram (= |V(−1)|).
 /// @throws as `alexander`.
+template <class = void>
 [[nodiscard]] inline std::int64_t knot_determinant(const closed_diagram& d) {
   const std::int64_t v = alexander(d).value_at(-1);
   return v < 0 ? -v : v;

@@ -28,6 +28,7 @@ struct crossing_ends {
 };
 
 /// Crossing ends of every crossing of `d`, crossings in order of their upper passage.
+template <class = void>
 [[nodiscard]] inline std::vector<crossing_ends> crossing_table(const closed_diagram& d) {
   const int n = d.size();
   std::vector<crossing_ends> out;
@@ -48,11 +49,13 @@ struct crossing_ends {
 }
 
 /// d^k for the loop value d = −A² − A⁻².
+template <class = void>
 [[nodiscard]] inline laurent loop_power(unsigned k) {
   return (laurent::monomial(-1, 2) + laurent::monomial(-1, -2)).pow(k);
 }
 
 /// (−A³)^(−w): the writhe normalisation of the bracket.
+template <class = void>
 [[nodiscard]] inline laurent writhe_factor(int w) {
   return laurent::monomial((w % 2 == 0) ? 1 : -1, -3 * w);
 }
@@ -67,6 +70,7 @@ struct crossing_ends {
 /// This is the reference implementation; `kauffman_bracket` (jones.hpp) is the fast one.
 /// Complexity O(2^M · M).
 /// @throws invalid_input if M > 40 (the state sum would not finish).
+template <class = void>
 [[nodiscard]] inline laurent kauffman_bracket_state_sum(const closed_diagram& d) {
   const int m = d.crossings();
   if (m > 40)
@@ -123,6 +127,7 @@ struct crossing_ends {
 /// Reidemeister moves, for classical and virtual diagrams alike (docs/invariants.md#jones). O(2^M ·
 /// M).
 /// @throws invalid_input if M > 40.
+template <class = void>
 [[nodiscard]] inline laurent normalised_bracket_state_sum(const closed_diagram& d) {
   return detail::writhe_factor(d.writhe()) * kauffman_bracket_state_sum(d);
 }
@@ -130,6 +135,7 @@ struct crossing_ends {
 /// The Jones polynomial V(t) = f(A = t^(−1/4)) of a classical diagram, by the state sum.
 /// O(2^M · M).
 /// @throws invalid_input if the diagram is not classical or M > 40.
+template <class = void>
 [[nodiscard]] inline laurent jones_state_sum(const closed_diagram& d) {
   if (!d.is_classical())
     detail::raise<invalid_input>("jones_state_sum: the diagram is virtual (not planar)");

@@ -260,6 +260,7 @@ class closed_diagram {
 };
 
 /// Writes the two rows σ and attr (the P-data text form of the cyclic code).
+template <class = void>
 inline std::ostream& operator<<(std::ostream& os, const closed_diagram& d) {
   return os << d.code();
 }

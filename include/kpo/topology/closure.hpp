@@ -41,6 +41,7 @@ enum class closure_kind {
 
 /// The virtual closure: the rope's Gauss code read cyclically (no new crossings). Rope
 /// passage p is diagram passage p. O(n).
+template <class = void>
 [[nodiscard]] inline closed_diagram virtual_closure(const pdata& rope) {
   return closed_diagram::join_ends(rope);
 }
@@ -57,6 +58,7 @@ enum class closure_kind {
 /// terminal to the start terminal. O(n).
 /// @throws invalid_pdata if the rope is not realisable (the over/under closure is defined
 /// for ropes on a table only); invalid_input if `kind` is virtual_join.
+template <class = void>
 [[nodiscard]] inline closed_diagram close(const pdata& rope, closure_kind kind) {
   if (kind == closure_kind::virtual_join) return virtual_closure(rope);
   const planar_map map(rope);
@@ -114,12 +116,14 @@ enum class closure_kind {
 
 /// The over closure of a realisable rope: `close(rope, closure_kind::over)`.
 /// @throws invalid_pdata if the rope is not realisable.
+template <class = void>
 [[nodiscard]] inline closed_diagram over_closure(const pdata& rope) {
   return close(rope, closure_kind::over);
 }
 
 /// The under closure of a realisable rope: `close(rope, closure_kind::under)`.
 /// @throws invalid_pdata if the rope is not realisable.
+template <class = void>
 [[nodiscard]] inline closed_diagram under_closure(const pdata& rope) {
   return close(rope, closure_kind::under);
 }
@@ -127,6 +131,7 @@ enum class closure_kind {
 /// The mirror image of a rope: every sign flips and over/under swap (attr 1↔4, 2↔3). A
 /// realisable rope stays realisable; its over closure is the mirror of the original's under
 /// closure, so V_over(mirror)(t) = V_under(1/t). O(n).
+template <class = void>
 [[nodiscard]] inline pdata mirror(const pdata& rope) {
   return virtual_closure(rope).mirror().code();
 }

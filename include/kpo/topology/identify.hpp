@@ -34,6 +34,7 @@ struct identified_move {
 /// The canonical order of identification results: direct answers before reversed ones, then
 /// forward before inverse, then by move (kind R1 < R2 < R3 < Cs < Ce, then the parameters in
 /// declaration order, e.g. increasing s).
+template <class = void>
 [[nodiscard]] inline bool canonical_less(const identified_move& x,
                                          const identified_move& y) noexcept {
   if (x.reversed != y.reversed) return !x.reversed;
@@ -51,6 +52,7 @@ struct identify_options {
 
 /// "reversed inverse R2 s=1 u=3 …": the move's text form (docs/topology.md#move-text-forms)
 /// prefixed by `reversed ` and/or `inverse ` (docs/topology.md#move-text-forms).
+template <class = void>
 [[nodiscard]] inline std::string to_string(const identified_move& x) {
   std::string out;
   if (x.reversed) out += "reversed ";
@@ -59,12 +61,14 @@ struct identify_options {
 }
 
 /// Writes `to_string(x)`.
+template <class = void>
 inline std::ostream& operator<<(std::ostream& os, const identified_move& x) {
   return os << to_string(x);
 }
 
 /// Parses the output of `to_string(identified_move)`.
 /// @throws invalid_move if the move part does not parse.
+template <class = void>
 [[nodiscard]] inline identified_move parse_identified_move(std::string_view text) {
   identified_move out;
   const auto strip = [&](std::string_view word) {
@@ -188,6 +192,7 @@ void identify_forward_reference(const pdata& b, const pdata& a, Out&& out) {
 /// Complexity: O(n + answers) time and O(n) scratch memory, in the worst case too (a rope of
 /// many identical curls has as many answers as curls; each costs O(1)). See
 /// `kpo/topology/detail/identify_fast.hpp` for how.
+template <class = void>
 [[nodiscard]] inline std::vector<identified_move> identify(const pdata& before, const pdata& after,
                                                            identify_options opt = {}) {
   auto out =
@@ -201,6 +206,7 @@ void identify_forward_reference(const pdata& b, const pdata& a, Out&& out) {
 /// The thesis' try-every-candidate identification (§3.3), kept as the test oracle of
 /// `identify`: same contract, same options, same output order; O(n²) time (every candidate
 /// index costs one transition function and one comparison).
+template <class = void>
 [[nodiscard]] inline std::vector<identified_move> identify_reference(const pdata& before,
                                                                      const pdata& after,
                                                                      identify_options opt = {}) {

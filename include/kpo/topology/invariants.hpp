@@ -49,6 +49,7 @@ inline constexpr int invariants_max_crossings = 100;
 
 namespace detail {
 /// `remove_curls(d)`, refused by name if more than `invariants_max_crossings` remain.
+template <class = void>
 [[nodiscard]] inline closed_diagram simplified_for_invariants(const closed_diagram& d,
                                                               const char* what) {
   closed_diagram s = remove_curls(d);
@@ -60,6 +61,7 @@ namespace detail {
   return s;
 }
 
+template <class = void>
 [[nodiscard]] inline knot_invariants closure_invariants(const closed_diagram& d,
                                                         const char* what) {
   knot_invariants k;
@@ -80,6 +82,7 @@ namespace detail {
 /// of `jones` and O(M⁵) for the Alexander polynomial of the simplified diagram.
 /// @throws invalid_input if the diagram is virtual, or keeps more than
 /// `invariants_max_crossings` crossings once simplified.
+template <class = void>
 [[nodiscard]] inline knot_invariants invariants_of(const closed_diagram& d) {
   return detail::closure_invariants(d, "closed diagram");
 }
@@ -105,6 +108,7 @@ struct rope_invariants {
 /// @throws invalid_input if a closure keeps more than `invariants_max_crossings` crossings
 /// once its curls are removed; std::overflow_error / std::length_error only for diagrams far
 /// beyond practical sizes (see `kauffman_bracket`).
+template <class = void>
 [[nodiscard]] inline rope_invariants invariants_of(const pdata& rope) {
   rope_invariants r;
   r.crossings = rope.crossings();

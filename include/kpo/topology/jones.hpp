@@ -55,6 +55,7 @@ struct bracket_plan {
 };
 
 /// where[e] = crossing holding end e (e = 2·arc + is_head).
+template <class = void>
 [[nodiscard]] inline std::vector<int> end_owner(const std::vector<crossing_ends>& table) {
   std::vector<int> where(4 * table.size(), -1);
   for (std::size_t c = 0; c < table.size(); ++c)
@@ -65,6 +66,7 @@ struct bracket_plan {
 /// Greedy order from `start`: always add the crossing (touching the processed part) that
 /// leaves the smallest frontier, ties to the one closing most arcs. Returns the order and
 /// its estimated cost Σ_k 2^min(k, F_k)·(k+1). O(M²).
+template <class = void>
 [[nodiscard]] inline std::pair<std::vector<int>, double> greedy_order(
     const std::vector<crossing_ends>& table, const std::vector<int>& where, int start) {
   const int m = static_cast<int>(table.size());
@@ -115,6 +117,7 @@ struct bracket_plan {
 }
 
 /// Builds the plan: the cheapest greedy order over (up to 24 evenly spread) start crossings.
+template <class = void>
 [[nodiscard]] inline bracket_plan make_bracket_plan(const std::vector<crossing_ends>& table) {
   const int m = static_cast<int>(table.size());
   const std::vector<int> where = end_owner(table);
@@ -259,6 +262,7 @@ class pattern_table {
 inline constexpr std::uint32_t bracket_max_patterns = 1u << 22;
 inline constexpr std::size_t bracket_max_bytes = std::size_t{1} << 29;
 
+template <class = void>
 [[noreturn]] inline void bracket_too_wide(const bracket_step& st, std::size_t patterns) {
   raise<std::length_error>("kauffman_bracket: the diagram is too wide for the programme (" +
                            std::to_string(patterns) + " boundary patterns over " +
@@ -431,6 +435,7 @@ template <class C>
 /// The width of the production bracket programme on `d`: the largest frontier (number of
 /// open arcs) of its crossing order. The programme keeps at most (width−1)!! patterns
 /// (Catalan(width/2) for classical diagrams cut along discs) per step. O(M³).
+template <class = void>
 [[nodiscard]] inline int bracket_width(const closed_diagram& d) {
   if (d.crossings() == 0) return 0;
   return detail::make_bracket_plan(detail::crossing_table(d)).width;
@@ -445,6 +450,7 @@ template <class C>
 /// 128-bit bound fails); std::length_error if the width exceeds 255 or a step needs more than
 /// 2^22 patterns or 512 MiB of polynomials (wide virtual diagrams; classical diagrams of a rope
 /// stay far below).
+template <class = void>
 [[nodiscard]] inline laurent kauffman_bracket(const closed_diagram& d) {
   if (d.crossings() == 0) return laurent::constant(1);
   const detail::bracket_plan plan = detail::make_bracket_plan(detail::crossing_table(d));
@@ -466,6 +472,7 @@ template <class C>
 /// The normalised bracket f(A) = (−A³)^(−w)⟨D⟩ (docs/invariants.md#jones), any closure, production
 /// algorithm.
 /// @throws as `kauffman_bracket`.
+template <class = void>
 [[nodiscard]] inline laurent normalised_bracket(const closed_diagram& d) {
   return detail::writhe_factor(d.writhe()) * kauffman_bracket(d);
 }
@@ -473,6 +480,7 @@ template <class C>
 /// The Jones polynomial V(t) = f(A = t^(−1/4)) of a classical diagram (docs/invariants.md#jones;
 /// the right-handed trefoil gives t + t³ − t⁴), production algorithm.
 /// @throws invalid_input if the diagram is virtual; as `kauffman_bracket` otherwise.
+template <class = void>
 [[nodiscard]] inline laurent jones(const closed_diagram& d) {
   if (!d.is_classical()) detail::raise<invalid_input>("jones: the diagram is virtual (not planar)");
   const auto v = normalised_bracket(d).divide_exponents(-4);

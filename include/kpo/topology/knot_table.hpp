@@ -80,6 +80,7 @@ class knot_table_entry {
 };
 
 /// The whole table, the unknot first, then KnotInfo's order (3_1, 4_1, 5_1, …, 10_165).
+template <class = void>
 [[nodiscard]] inline std::vector<knot_table_entry> knot_table() {
   std::vector<knot_table_entry> out;
   for (const auto& row : detail::knot_table_rows) out.emplace_back(row);
@@ -87,6 +88,7 @@ class knot_table_entry {
 }
 
 /// The table entry named `name` ("3_1", "0_1"), or nullopt. O(table).
+template <class = void>
 [[nodiscard]] inline std::optional<knot_table_entry> find_knot(std::string_view name) {
   for (const auto& row : detail::knot_table_rows)
     if (row.name == name) return knot_table_entry(row);
@@ -113,6 +115,7 @@ struct knot_match {
 /// within the table; this happens for {8_16, 10_156}, {10_25, 10_56}, {10_40, 10_103} and for
 /// mirror pairs such as 5_1 mirrored / 10_132 and 8_8 mirrored / 10_129 — every candidate is
 /// reported, none is preferred. O(table).
+template <class = void>
 [[nodiscard]] inline std::vector<knot_match> lookup_knot(const laurent& jones,
                                                          const laurent& alexander) {
   std::vector<knot_match> out;

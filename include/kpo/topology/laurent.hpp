@@ -22,12 +22,14 @@ namespace kpo {
 namespace detail {
 /// Checked int64 arithmetic: a Laurent coefficient that leaves the int64 range is an
 /// `std::overflow_error`, never undefined behaviour.
+template <class = void>
 [[nodiscard]] inline std::int64_t checked_add(std::int64_t a, std::int64_t b) {
   std::int64_t r = 0;
   if (__builtin_add_overflow(a, b, &r))
     raise<std::overflow_error>("laurent: coefficient overflows int64");
   return r;
 }
+template <class = void>
 [[nodiscard]] inline std::int64_t checked_mul(std::int64_t a, std::int64_t b) {
   std::int64_t r = 0;
   if (__builtin_mul_overflow(a, b, &r))
@@ -362,6 +364,7 @@ class laurent {
 };
 
 /// Writes `p.to_string()`.
+template <class = void>
 inline std::ostream& operator<<(std::ostream& os, const laurent& p) { return os << p.to_string(); }
 
 }  // namespace kpo

@@ -44,6 +44,7 @@ struct move_kinds {
 
 /// True if `m` applies to the realisable state `p` and its result is realisable. O(n).
 /// @throws invalid_pdata if `p` is not realisable.
+template <class = void>
 [[nodiscard]] inline bool is_legal(const pdata& p, const move& m) {
   if (!is_realisable(p))
     detail::raise<invalid_pdata>("is_legal: the state is not realisable (a virtual diagram)");
@@ -61,6 +62,7 @@ struct move_kinds {
 /// start/end terminal's face, over or under, with the sign the crossing direction dictates.
 /// Complexity: O(c·n) for c candidates (c = O(n) plus the face-sharing segment pairs).
 /// @throws invalid_pdata if `p` is not realisable.
+template <class = void>
 [[nodiscard]] inline std::vector<move> legal_moves(const pdata& p, move_kinds kinds = {}) {
   const planar_map map(p);
   if (!map.is_realisable())

@@ -124,12 +124,16 @@ struct r3_triangle {
   }
 };
 
+template <class = void>
 inline std::string sign_text(int sign) { return sign > 0 ? "+" : "-"; }
+template <class = void>
 inline const char* level_text(level v) { return v == level::upper ? "upper" : "lower"; }
+template <class = void>
 inline const char* terminal_text(level v) { return v == level::upper ? "over" : "under"; }
 
 /// Finds the R3 triangle on segments (i, j, k) of `p`, or explains in `why` (if non-null) why
 /// there is none. Does not check the sign rule. Complexity: O(1).
+template <class = void>
 [[nodiscard]] inline std::optional<r3_triangle> find_r3_triangle(const pdata& p, const r3_move& m,
                                                                  std::string* why = nullptr) {
   const auto fail = [&](std::string msg) -> std::optional<r3_triangle> {
@@ -186,12 +190,14 @@ inline const char* terminal_text(level v) { return v == level::upper ? "over" : 
 }
 
 /// Why `m` cannot be applied to `p`, or nullopt if it can. Complexity: O(1).
+template <class = void>
 [[nodiscard]] inline std::optional<std::string> move_error(const pdata& p, const move& m);
 
 }  // namespace detail
 
 /// The text form (docs/topology.md#move-text-forms), e.g. `R1 s=3 first=upper sign=+`, `R3 i=2 j=4
 /// k=6`. Round-trips with `parse_move`.
+template <class = void>
 [[nodiscard]] inline std::string to_string(const move& m) {
   using detail::sign_text;
   struct visitor {
@@ -222,6 +228,7 @@ inline const char* terminal_text(level v) { return v == level::upper ? "over" : 
 }
 
 /// Writes the text form of a move.
+template <class = void>
 inline std::ostream& operator<<(std::ostream& os, const move& m) { return os << to_string(m); }
 
 /// Parses the text form (docs/topology.md#move-text-forms): a kind (`R1`, `R2`, `R3`, `Cs`, `Ce`)
@@ -230,6 +237,7 @@ inline std::ostream& operator<<(std::ostream& os, const move& m) { return os << 
 /// `s|u` (top), `parallel|antiparallel` (pairing), `+|-|+1|-1` (sign). Only the syntax is checked
 /// here; whether the move fits a state is checked by `apply`.
 /// @throws invalid_move naming the offending token. Complexity: O(length).
+template <class = void>
 [[nodiscard]] inline move parse_move(std::string_view text) {
   const std::string whole = detail::printable(text);
   const auto bad = [&](const std::string& why) -> void {
@@ -311,6 +319,7 @@ inline std::ostream& operator<<(std::ostream& os, const move& m) { return os << 
 /// The R3 type (A–H) of the triangle on segments (m.i, m.j, m.k) of `p`, or nullopt if those
 /// segments do not bound a triangle with top i, middle j, bottom k (docs/topology.md#r3). The sign
 /// rule is not checked here (see `r3_sign_rule_holds`). Complexity: O(1).
+template <class = void>
 [[nodiscard]] inline std::optional<r3_type> r3_type_of(const pdata& p, const r3_move& m) {
   const auto t = detail::find_r3_triangle(p, m);
   if (!t) return std::nullopt;
@@ -320,6 +329,7 @@ inline std::ostream& operator<<(std::ostream& os, const move& m) { return os << 
 /// True if (m.i, m.j, m.k) bound an R3 triangle in `p` whose crossing signs agree with its
 /// type (docs/topology.md#r3): only then do the three strands bound a face, so that the move is
 /// legal. Complexity: O(1).
+template <class = void>
 [[nodiscard]] inline bool r3_sign_rule_holds(const pdata& p, const r3_move& m) {
   const auto t = detail::find_r3_triangle(p, m);
   return t && t->sign_rule_holds();
@@ -332,6 +342,7 @@ inline std::ostream& operator<<(std::ostream& os, const move& m) { return os << 
 
 namespace detail {
 
+template <class>
 inline std::optional<std::string> move_error(const pdata& p, const move& m) {
   const int n = p.size();
   const std::string range = " is out of range 1.." + std::to_string(n + 1) + " (the state has " +
@@ -374,6 +385,7 @@ inline std::optional<std::string> move_error(const pdata& p, const move& m) {
 }
 
 /// apply for a move already known to be valid for `p`.
+template <class = void>
 [[nodiscard]] inline pdata apply_unchecked(const pdata& p, const move& m) {
   const int n = p.size();
   const auto code = [](level v, int sign) { return static_cast<std::uint8_t>(attr_code(v, sign)); };
@@ -437,6 +449,7 @@ inline std::optional<std::string> move_error(const pdata& p, const move& m) {
 
 /// True if `m` can be applied to `p` (segments in range, an R3 triangle obeying the sign rule
 /// where R3 asks for one). Never throws. Complexity: O(1).
+template <class = void>
 [[nodiscard]] inline bool applicable(const pdata& p, const move& m) {
   return !detail::move_error(p, m).has_value();
 }
@@ -448,6 +461,7 @@ inline std::optional<std::string> move_error(const pdata& p, const move& m) {
 /// @throws invalid_move naming the move and what does not fit (segment out of range, no R3
 /// triangle there, R3 sign rule broken, s > u, a sign other than ±1).
 /// Complexity: O(n).
+template <class = void>
 [[nodiscard]] inline pdata apply(const pdata& before, const move& m) {
   if (auto why = detail::move_error(before, m))
     detail::raise<invalid_move>(to_string(m) + ": " + *why);
@@ -456,6 +470,7 @@ inline std::optional<std::string> move_error(const pdata& p, const move& m) {
 
 /// Every legal R3 move of `p` (triangle present and sign rule obeyed), in increasing (i, j, k).
 /// Complexity: O(n).
+template <class = void>
 [[nodiscard]] inline std::vector<r3_move> r3_moves(const pdata& p) {
   std::vector<r3_move> out;
   const int n = p.size();
@@ -484,6 +499,7 @@ inline std::optional<std::string> move_error(const pdata& p, const move& m) {
 
 namespace detail {
 /// Throws invalid_move("<name>(P|<args>): <what>") unless `ok`; the message is built only then.
+template <class = void>
 inline void require_index(bool ok, const char* name, std::initializer_list<int> args,
                           const char* what, int bound) {
   if (ok) return;
@@ -502,6 +518,7 @@ inline void require_index(bool ok, const char* name, std::initializer_list<int> 
 /// renumbers the rest (ids and σ values) order-preservingly.
 /// @returns nullopt if columns i, i+1 are not one crossing (σ(i) ≠ i+1).
 /// @throws invalid_move if i is not in 1..n−1. Complexity: O(n).
+template <class = void>
 [[nodiscard]] inline std::optional<pdata> transition_r1(const pdata& after, int i) {
   detail::require_index(i >= 1 && i + 1 <= after.size(), "R_I", {i}, "index out of range 1..",
                         after.size() - 1);
@@ -516,6 +533,7 @@ inline void require_index(bool ok, const char* name, std::initializer_list<int> 
 /// @returns nullopt unless {σ(i), σ(i+1)} = {j+2, j+3} with passages i, i+1 at one vertical
 /// position and of opposite signs (|attr(i) − attr(i+1)| = 2).
 /// @throws invalid_move unless 1 ≤ i ≤ j and j+3 ≤ n. Complexity: O(n).
+template <class = void>
 [[nodiscard]] inline std::optional<pdata> transition_r2(const pdata& after, int i, int j) {
   detail::require_index(i >= 1 && i <= j && j + 3 <= after.size(), "R_II", {i, j},
                         "needs 1 <= i <= j <= n-3 = ", after.size() - 3);
@@ -534,6 +552,7 @@ inline void require_index(bool ok, const char* name, std::initializer_list<int> 
 /// crossing signs, the sign rule holds, and R_III(P_t|i,j,k) = R_III(P_{t−1}|i,j,k).
 /// @returns nullopt if there is no triangle there (`r3_type_of` is nullopt).
 /// @throws invalid_move unless i, j, k are in 2..n. Complexity: O(n).
+template <class = void>
 [[nodiscard]] inline std::optional<pdata> transition_r3(const pdata& p, int i, int j, int k) {
   const int n = p.size();
   detail::require_index(i >= 2 && i <= n && j >= 2 && j <= n && k >= 2 && k <= n, "R_III",
@@ -549,6 +568,7 @@ inline void require_index(bool ok, const char* name, std::initializer_list<int> 
 /// ids i+2..n by 2.
 /// @returns nullopt unless σ(1) = i+1.
 /// @throws invalid_move if i is not in 1..n−1. Complexity: O(n).
+template <class = void>
 [[nodiscard]] inline std::optional<pdata> transition_cs(const pdata& after, int i) {
   detail::require_index(i >= 1 && i + 1 <= after.size(), "C_s", {i}, "index out of range 1..",
                         after.size() - 1);
@@ -561,6 +581,7 @@ inline void require_index(bool ok, const char* name, std::initializer_list<int> 
 /// removes columns i and n; ids i+1..n−1 drop by 1.
 /// @returns nullopt unless σ(n) = i.
 /// @throws invalid_move if i is not in 1..n−1. Complexity: O(n).
+template <class = void>
 [[nodiscard]] inline std::optional<pdata> transition_ce(const pdata& after, int i) {
   const int n = after.size();
   detail::require_index(i >= 1 && i + 1 <= n, "C_e", {i}, "index out of range 1..", n - 1);

@@ -288,6 +288,7 @@ class pdata {
 };
 
 /// Writes the three-row text form.
+template <class = void>
 inline std::ostream& operator<<(std::ostream& os, const pdata& p) { return os << p.to_string(); }
 
 }  // namespace kpo

@@ -144,6 +144,7 @@ class planar_map {
 
 /// True iff the P-data is realisable by a rope on a table (docs/invariants.md#planar-map: m+1
 /// faces). O(n).
+template <class = void>
 [[nodiscard]] inline bool is_realisable(const pdata& p) {
   const auto fs = detail::trace_faces(p.sigma_row(), p.attr_row(), false);
   return detail::is_spherical(fs, p.crossings(), false);

@@ -22,6 +22,7 @@ namespace kpo {
 ///
 /// The normalised bracket f(A), hence V(t), and the Alexander polynomial are unchanged, for
 /// classical and virtual diagrams alike; a classical diagram stays classical. O(N).
+template <class = void>
 [[nodiscard]] inline closed_diagram remove_curls(const closed_diagram& d) {
   const int n = d.size();
   if (n == 0) return d;

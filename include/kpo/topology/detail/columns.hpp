@@ -16,6 +16,7 @@ namespace kpo::detail {
 
 /// Number of entries of the sorted `cols` that are < v. `cols` is tiny (≤ 6 entries for every
 /// move), so a linear count beats a binary search; larger spans fall back to one.
+template <class = void>
 [[nodiscard]] inline int count_below(std::span<const int> cols, int v) noexcept {
   if (cols.size() > 8)
     return static_cast<int>(std::lower_bound(cols.begin(), cols.end(), v) - cols.begin());
@@ -26,6 +27,7 @@ namespace kpo::detail {
 
 /// True if `cols` is strictly increasing, lies in 1..n and is closed under σ of `p`, i.e. it is
 /// a union of whole crossings — the only column sets whose deletion leaves a valid P-data.
+template <class = void>
 [[nodiscard]] inline bool is_crossing_set(const pdata& p, std::span<const int> cols) noexcept {
   for (std::size_t r = 0; r < cols.size(); ++r) {
     if (cols[r] < 1 || cols[r] > p.size()) return false;
@@ -43,6 +45,7 @@ namespace kpo::detail {
 /// not a valid P-data (the reference identification relies on such rows never comparing equal
 /// to a valid one: two survivors would share a σ value). Reuses the capacity of the outputs.
 /// Complexity: O(n·min(k, log k)) for k deleted columns.
+template <class = void>
 inline void delete_columns_into(const pdata& p, std::span<const int> cols, std::vector<int>& sigma,
                                 std::vector<std::uint8_t>& attr) {
   const int n = p.size();
@@ -68,6 +71,7 @@ inline void delete_columns_into(const pdata& p, std::span<const int> cols, std::
 /// order-preservingly: the inverse of every movement primitive (the thesis' transition
 /// functions R_I, R_II, R_III, C_s, C_e, corrected as in docs/topology.md#corrections, items 1 and
 /// 4). Precondition: `is_crossing_set(p, cols)` (asserted). Complexity: O(n·min(k, log k)).
+template <class = void>
 [[nodiscard]] inline pdata delete_columns(const pdata& p, std::span<const int> cols) {
   KPO_ASSERT(is_crossing_set(p, cols), "deleted columns must be whole crossings");
   std::vector<int> sigma;
@@ -82,6 +86,7 @@ inline void delete_columns_into(const pdata& p, std::span<const int> cols, std::
 /// new ones. The forward direction of R1, R2 and the Cross moves (docs/topology.md#moves).
 /// Precondition: the new columns form valid crossings among themselves (asserted by the
 /// P-data invariant check in dev builds). Complexity: O(n·k).
+template <class = void>
 [[nodiscard]] inline pdata insert_columns(const pdata& p, std::span<const int> cols,
                                           std::span<const int> sigma,
                                           std::span<const std::uint8_t> attr) {

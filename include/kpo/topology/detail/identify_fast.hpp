@@ -45,6 +45,7 @@ inline constexpr int big = INT_MAX / 4;
 /// True if deleting columns c0 < c1 (one crossing) from `a` gives `b`. Between and around the
 /// deleted columns the offset to `b` is constant, so each stretch is compared in branch-free
 /// chunks (vectorisable) that stop at the first chunk with a mismatch. Nothing is allocated.
+template <class = void>
 [[nodiscard]] inline bool equals_after_deleting(const pdata& b, const pdata& a, int c0,
                                                 int c1) noexcept {
   const int na = a.size();
@@ -74,6 +75,7 @@ inline constexpr int big = INT_MAX / 4;
 }
 
 /// The first index i < n with x[i] ≠ y[i], or n: branch-free chunks (vectorisable).
+template <class = void>
 [[nodiscard]] inline int first_attr_mismatch(const std::uint8_t* x, const std::uint8_t* y,
                                              int n) noexcept {
   constexpr int chunk = 64;
@@ -92,6 +94,7 @@ inline constexpr int big = INT_MAX / 4;
 /// left end or in its attribute — attr_A(p+shift) ≠ attr_B(p), or σ_B(p) > p and
 /// σ_A(p+shift) ≠ σ_B(p) + shift — or 0 if none: cuts at or below it fail. Branch-free chunks
 /// from the end (vectorisable), stopping at the first chunk with a bad column.
+template <class = void>
 [[nodiscard]] inline int last_bad_suffix_column(const pdata& b, const pdata& a, int shift) noexcept {
   const int n = b.size();
   const int* sa = a.sigma_row().data() + shift;

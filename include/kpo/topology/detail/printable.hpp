@@ -12,6 +12,7 @@ namespace kpo::detail {
 
 /// `text` with every byte outside 0x20..0x7E written as `\xNN` and `\` as `\\`; at most
 /// `max_bytes` input bytes are shown, followed by "... (N bytes)" when the text is longer.
+template <class = void>
 [[nodiscard]] inline std::string printable(std::string_view text, std::size_t max_bytes = 80) {
   static constexpr char hex[] = "0123456789abcdef";
   std::string out;

@@ -33,6 +33,7 @@ struct face_structure {
 
 /// Traces the faces of the diagram with rows (σ, attr) read as an open rope (`closed` false)
 /// or cyclically (`closed` true). O(n).
+template <class = void>
 [[nodiscard]] inline face_structure trace_faces(std::span<const int> sigma,
                                                 std::span<const std::uint8_t> attr, bool closed) {
   const int n = static_cast<int>(sigma.size());
@@ -86,6 +87,7 @@ struct face_structure {
 
 /// True if the rows describe a diagram on the sphere: m+1 faces for an open rope with m
 /// crossings, m+2 for a closed diagram with m ≥ 1 crossings (Euler; the graph is connected).
+template <class = void>
 [[nodiscard]] inline bool is_spherical(const face_structure& fs, int crossings, bool closed) {
   if (closed && crossings == 0) return true;
   return fs.faces == crossings + (closed ? 2 : 1);
