@@ -10,7 +10,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <random>
 #include <span>
 #include <vector>
 
@@ -48,6 +47,47 @@ using random_seed = std::uint64_t;
   constexpr double mean = 131070.0, inv_sd = 1.0 / 37837.23142;
   return (static_cast<double>(s) - mean) * inv_sd;
 }
+
+namespace detail {
+
+// std::mt19937_64 written out (the standard fixes it bit for bit, [rand.predef]: its 10000th
+// output from the default seed 5489 is 9981545732273789042), so that the library's engine does
+// not pull in <random> and its distributions, some 0.4 s of every unit (docs/compile-cost.md).
+class mt19937_64 {
+ public:
+  explicit constexpr mt19937_64(std::uint64_t seed) noexcept {
+    x_[0] = seed;
+    for (std::size_t i = 1; i < n; ++i)
+      x_[i] = 6364136223846793005ull * (x_[i - 1] ^ (x_[i - 1] >> 62)) + i;
+  }
+  constexpr std::uint64_t operator()() noexcept {
+    if (i_ == n) twist();
+    std::uint64_t z = x_[i_++];
+    z ^= (z >> 29) & 0x5555555555555555ull;
+    z ^= (z << 17) & 0x71d67fffeda60000ull;
+    z ^= (z << 37) & 0xfff7eee000000000ull;
+    return z ^ (z >> 43);
+  }
+
+ private:
+  static constexpr std::size_t n = 312, m = 156;
+  static constexpr std::uint64_t upper = ~std::uint64_t{0} << 31, lower = ~upper;
+  static constexpr std::uint64_t mix(std::uint64_t hi, std::uint64_t lo) noexcept {
+    const std::uint64_t y = (hi & upper) | (lo & lower);
+    return (y >> 1) ^ ((y & 1) ? 0xb5026f5aa96619e9ull : 0);
+  }
+  constexpr void twist() noexcept {
+    std::size_t k = 0;
+    for (; k < n - m; ++k) x_[k] = x_[k + m] ^ mix(x_[k], x_[k + 1]);
+    for (; k < n - 1; ++k) x_[k] = x_[k + m - n] ^ mix(x_[k], x_[k + 1]);
+    x_[n - 1] = x_[m - 1] ^ mix(x_[n - 1], x_[0]);
+    i_ = 0;
+  }
+  std::uint64_t x_[n]{};
+  std::size_t i_ = n;
+};
+
+}  // namespace detail
 
 /// The library's random engine: std::mt19937_64 seeded with the seed itself, with portable
 /// mappings of its bits. A standard UniformRandomBitGenerator (`operator()` gives the raw
@@ -106,7 +146,7 @@ class random_engine {
   }
 
  private:
-  std::mt19937_64 e_;
+  detail::mt19937_64 e_;
 };
 
 /// Φ⁻¹(p), the standard normal quantile, for 0 < p < 1: Acklam's rational approximation
