@@ -13,7 +13,8 @@
 #                    summary (parsing, template instantiation, optimisation and generation)
 #   --keep DIR       keep each unit's source and object in DIR (unitN.cpp, unitN.o), e.g. for
 #                    clang's -ftime-trace, which writes unitN.json next to the object
-#   HEADER...        headers to time instead of the default set (e.g. kpo/robot/pa10.hpp)
+#   HEADER...        headers to time instead of the default set (e.g. kpo/robot/pa10.hpp, or
+#                    an absolute path such as /tmp/floor.hpp: a header of several includes)
 #
 # Runs one compiler at a time (the machine is shared), the units round robin; without --keep
 # nothing is written outside a temporary directory, which is removed at exit.
@@ -32,7 +33,7 @@ while (($#)); do
     --flags) flags="$2"; shift 2 ;;
     --time-report) time_report=1; shift ;;
     --keep) keep="$2"; shift 2 ;;
-    -h|--help) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "compile-cost.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
     *) headers+=("$1"); shift ;;
   esac
