@@ -277,7 +277,7 @@ template <class = void>
       if (!moves[m].is_string())
         detail::raise<invalid_input>(sw + " moves[" + std::to_string(m) + "]: expected a string");
       try {
-        st.moves.push_back(parse_identified_move(moves[m].get<std::string>()));
+        st.moves.push_back(parse_identified_move(moves[m].template get<std::string>()));
       } catch (const invalid_move& e) {
         detail::raise<invalid_move>(sw + " moves[" + std::to_string(m) + "]: " + e.what());
       }

@@ -34,7 +34,6 @@ struct identified_move {
 /// The canonical order of identification results: direct answers before reversed ones, then
 /// forward before inverse, then by move (kind R1 < R2 < R3 < Cs < Ce, then the parameters in
 /// declaration order, e.g. increasing s).
-template <class = void>
 [[nodiscard]] inline bool canonical_less(const identified_move& x,
                                          const identified_move& y) noexcept {
   if (x.reversed != y.reversed) return !x.reversed;
