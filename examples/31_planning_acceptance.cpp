@@ -36,6 +36,9 @@ int main(int argc, char** argv) {
   const kpo::rope_renderer renderer(o.cam, rc);
   int exact = 0, steps = 0, frames = 0, skipped = 0;
   std::vector<double> errors[3];  // |Δ| of position, argument (°), length per planned Cross step
+  // The argument measured by the chain fits instead of the direction chain (for the record,
+  // docs/planning.md): the curvature-following window, and the fixed one.
+  std::vector<double> fit_errors[2];
   int kinds[4] = {0, 0, 0, 0};
   const auto t0 = std::chrono::steady_clock::now();
   std::uint32_t seed = first;
@@ -75,6 +78,16 @@ int main(int argc, char** argv) {
             errors[0].push_back(std::abs(got.cross->position - st.cross->position));
             errors[1].push_back(kpo::argument_error(got.cross->argument, st.cross->argument));
             errors[2].push_back(std::abs(got.cross->length - st.cross->length));
+            kpo::object_parameter_options fo;
+            fo.direction_chain = false;
+            for (int v = 0; v < 2; ++v) {
+              if (v == 1) fo.direction_max_turn = 1e9;
+              const auto& kb = r.plan.states[k - 1].k;
+              const auto& ka = r.plan.states[k].k;
+              const auto alt =
+                  kpo::cross_object_parameters(kb, ka, got.cross->terminal, got.cross->segment, fo);
+              fit_errors[v].push_back(kpo::argument_error(alt.argument, st.cross->argument));
+            }
           }
         }
       } else
@@ -102,6 +115,14 @@ int main(int argc, char** argv) {
     std::sort(e.begin(), e.end());
     std::cout << (k ? "," : "") << ' ' << names[k] << ' ' << e[e.size() / 2] << " / "
               << e[e.size() * 99 / 100] << " / " << e.back();
+  }
+  for (int v = 0; v < 2; ++v) {
+    auto& e = fit_errors[v];
+    if (e.empty()) break;
+    std::sort(e.begin(), e.end());
+    std::cout << "\nargument by the chain fit (" << (v ? "fixed" : "curvature-following")
+              << " window): " << e[e.size() / 2] << " / " << e[e.size() * 99 / 100] << " / "
+              << e.back();
   }
   std::cout << '\n';
   return pct >= 98.0 ? 0 : 1;

@@ -3,6 +3,7 @@
 /// (docs/planning.md#object-level-parameters, thesis §4.2).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -33,8 +34,9 @@ template <class = void>
 ///
 /// - `terminal`: the moved terminal;
 /// - `segment`: the crossed segment, numbered in the state *before* the step (1..n+1);
-/// - `position` ∈ (0, 1): where the new crossing lies along that segment, as an arc-length
-///   fraction from the segment's start point, measured on the state before;
+/// - `position` ∈ (0, 1): where the crossed point lies along that segment, as an arc-length
+///   fraction from the segment's start point in the state before — the material point of the
+///   rope, found along the rope from its fixed end (correct when the crossed part moves too);
 /// - `direction`: the terminal's vertical position at the new crossing (`upper` = over);
 /// - `argument`: degrees in (−180, 180], the counter-clockwise angle (table frame, z up) from
 ///   the crossed segment's tracing direction to the terminal's direction at the new crossing,
@@ -69,17 +71,36 @@ template <class = void>
          " length=" + detail::format_number(c.length, 3, true);
 }
 
-/// Options of `cross_object_parameters`.
+/// Options of `cross_object_parameters`. Lengths are fractions of the rope's length, so that
+/// they scale with the rope (defaults for a 1.6 m rope 8 mm thick: see docs/planning.md).
 struct object_parameter_options {
+  /// Where the strands' directions at the new crossing come from: `true` (default) the K-data's
+  /// own direction chain at the crossing's passages (the thesis' direction chain; the vision
+  /// pipeline puts there each strand's through-direction, measured beyond the overlap with the
+  /// rope's width known, docs/vision.md), the chain fit below only where a passage's two
+  /// directions cancel; `false` the chain fit alone (for K-data whose direction chain is not a
+  /// tangent).
+  bool direction_chain = true;
   /// A strand's direction at a crossing is the derivative there of the least-squares parabola
-  /// through the chain points within `direction_window` (a fraction of the rope's length) of
-  /// the crossing along the rope, leaving out those within `direction_core` of it: wide enough
-  /// to average out a vision chain's pixel steps, the core skipping the kink a thinned crossing
-  /// leaves, the parabola following a bend.
-  /// Defaults (1.2% and 0.4% of the rope: 19 mm and 6 mm of a 1.6 m rope) measured on rendered
-  /// random demonstrations: see docs/planning.md.
+  /// through the chain points within a window w of the crossing along the rope, leaving out
+  /// those within `direction_core` of it (the kink a thinned crossing leaves in a vision chain).
+  /// The window follows the rope's curvature: it starts at `direction_window` and, while the
+  /// fitted parabola turns more than `direction_max_turn` radians over it (a tight loop), shrinks
+  /// to the length over which it turns that much, not below `direction_min_window`
+  /// (`rope_curve::adaptive_direction`). A long window averages out a vision chain's pixel steps
+  /// on a gentle bend; a short one stays on the part of a loop the crossing is on.
   double direction_window = 0.012;
+  double direction_min_window = 0.007;
   double direction_core = 0.004;
+  double direction_max_turn = 0.35;
+  /// `position` is measured along the rope: the crossed point's arc length from the fixed end
+  /// (the end that does not move, a material point of an inextensible rope) in the state after,
+  /// laid off from the same end in the state before, then refined to the nearest point of the
+  /// state before's chain within `position_window` of it along the rope when that point lies
+  /// within `position_match` of the crossing (the crossed part did not move there: the table
+  /// position is more precise than an arc length summed along a vision chain).
+  double position_window = 0.03;
+  double position_match = 0.006;
 };
 
 /// Measures the object-level parameters of a Cross move of terminal `t` across segment
@@ -88,10 +109,12 @@ struct object_parameter_options {
 ///
 /// The new crossing is found in `after` by its P-data signature (docs/topology.md#moves: a Cs
 /// move's terminal passage is passage 1, paired with passage segment+1; a Ce move's is passage n+2,
-/// paired with passage segment). Its table position is mapped onto segment `segment` of `before` by
-/// the nearest point along that segment's chain, which gives `position`; the directions of both
-/// strands are measured at the crossing in `after` (see `object_parameter_options`); `length`
-/// is the new terminal segment's arc length over the rope's length in `after`.
+/// paired with passage segment). The crossed passage's arc length from the fixed end in `after`,
+/// laid off along `before` from the same end and refined by the table position where the
+/// crossed part did not move, gives `position`; the directions of both strands are measured at
+/// the crossing in `after` by fits whose window follows the curvature (see
+/// `object_parameter_options`); `length` is the new terminal segment's arc length over the rope's
+/// length in `after`.
 ///
 /// Both K-data are validated already (`valid_kdata`); the overload on plain `kdata` validates
 /// them first. Complexity: O(total chain length).
@@ -128,16 +151,37 @@ template <class = void>
   c.segment = segment;
   c.direction = term.kind == point_kind::upper ? level::upper : level::lower;
 
-  // position: the crossing's table position mapped onto the crossed segment of `before`.
+  // position: along the rope from the fixed end (a material point), refined by the table
+  // position where the crossed part did not move (`object_parameter_options`).
+  const detail::rope_curve rb(before);
+  const double from_fixed = start ? ra.length() - ra.point_arc(cp) : ra.point_arc(cp);
+  const double estimate = start ? rb.length() - from_fixed : from_fixed;
+  const double s0 = rb.point_arc(segment - 1), s1 = rb.point_arc(segment);
   const Eigen::Vector2d x = 0.5 * (term.table + after.points[static_cast<std::size_t>(cp)].table);
-  c.position =
-      project_onto_segment(before.segments[static_cast<std::size_t>(segment - 1)], x).fraction;
+  const double win = options.position_window * rb.length();
+  const auto near =
+      rb.nearest_between(x, std::max(s0, estimate - win), std::min(s1, estimate + win));
+  const double a = near.distance <= options.position_match * rb.length()
+                       ? near.arc
+                       : std::clamp(estimate, s0, s1);
+  c.position = s1 > s0 ? std::clamp((a - s0) / (s1 - s0), 1e-6, 1.0 - 1e-6) : 0.5;
 
   // argument: from the crossed strand's direction to the terminal's (towards its tip).
   const double w = options.direction_window * ra.length();
+  const double w_min = options.direction_min_window * ra.length();
   const double core = options.direction_core * ra.length();
-  const Eigen::Vector2d d = ra.fitted_direction(ra.point_arc(cp), w, core);
-  Eigen::Vector2d u = ra.fitted_direction(ra.point_arc(tp), w, core);
+  const double turn = options.direction_max_turn;
+  const auto strand = [&](int p) -> Eigen::Vector2d {
+    if (options.direction_chain) {
+      const auto up = static_cast<std::size_t>(p);
+      const Eigen::Vector2d m =
+          after.segments[up - 1].direction.back() + after.segments[up].direction.front();
+      if (m.norm() > 1e-6) return m.normalized();
+    }
+    return ra.adaptive_direction(ra.point_arc(p), w, w_min, core, turn);
+  };
+  const Eigen::Vector2d d = strand(cp);
+  Eigen::Vector2d u = strand(tp);
   if (start) u = -u;
   double deg = std::atan2(cross2(d, u), d.dot(u)) * 180.0 / std::numbers::pi;
   if (deg <= -180.0) deg += 360.0;

@@ -77,6 +77,18 @@ class rope_curve {
   /// three vertices qualify. Complexity: O(vertices within w).
   template <class = void>
   [[nodiscard]] Eigen::Vector2d fitted_direction(double a, double w, double core) const noexcept {
+    return fit(a, w, core, nullptr, 0, nullptr);
+  }
+
+  /// `fitted_direction`, and the fitted parabola's curvature at `a` in `kappa` (0 when the fit
+  /// falls back to the chord). `side` −1 or +1 fits the vertices on that side of `a` only (the
+  /// parabola extrapolated to `a`), 0 both sides; `fitted` (if given) tells whether the fit was
+  /// made (false: too few vertices, the chord returned).
+  template <class = void>
+  [[nodiscard]] Eigen::Vector2d fit(double a, double w, double core, double* kappa, int side,
+                                    bool* fitted) const noexcept {
+    if (kappa) *kappa = 0;
+    if (fitted) *fitted = false;
     // Normal equations M·c = R of x(u) = c0 + c1·u + c2·u² (u = (arc − a)/w: conditioned),
     // both coordinates at once. M is symmetric positive definite once three distinct u are in
     // (arc positions increase strictly), so c1 = row 1 of M⁻¹ R = (C01, C11, C12)·R / det M
@@ -89,7 +101,7 @@ class rope_curve {
     const auto lo = std::lower_bound(arc_.begin(), arc_.end(), a - w) - arc_.begin();
     for (auto i = static_cast<std::size_t>(lo); i < arc_.size() && arc_[i] <= a + w; ++i) {
       const double t = arc_[i] - a;
-      if (std::abs(t) < core) continue;
+      if (std::abs(t) < core || t * side < 0) continue;
       const double u = t / w, u2 = u * u;
       m00 += 1;
       m01 += u;
@@ -109,10 +121,79 @@ class rope_curve {
       const double det = m00 * c00 + m01 * c01 + m02 * c02;
       if (det > 0) {
         const Eigen::Vector2d d = (c01 * r0 + c11 * r1 + c12 * r2) / det;
-        if (d.allFinite() && d.norm() > 0) return d.normalized();
+        if (d.allFinite() && d.norm() > 0) {
+          if (kappa) {
+            // x'(a) = c1 / w, x''(a) = 2 c2 / w² (c2 = row 2 of M⁻¹ R, M symmetric: C20 = C02),
+            // so κ = |x' × x''| / |x'|³ = |c1 × 2 c2| / |c1|³: w cancels.
+            const double c22 = m00 * m11 - m01 * m01;
+            const Eigen::Vector2d dd = 2.0 * (c02 * r0 + c12 * r1 + c22 * r2) / det;
+            const double n = d.norm();
+            const double k = std::abs(d.x() * dd.y() - d.y() * dd.x()) / (n * n * n);
+            *kappa = std::isfinite(k) ? k : 0.0;
+          }
+          if (fitted) *fitted = true;
+          return d.normalized();
+        }
       }
     }
     return direction(a, w);
+  }
+
+  /// Unit tracing direction at arc position `a` by a local fit whose window follows the rope's
+  /// curvature: `fitted_direction` over `w_max`, then, while the fitted parabola turns more than
+  /// `max_turn` radians over the window (κ·w, κ its curvature at `a`), again over
+  /// max(`w_min`, max_turn/κ) — a tight loop is measured over a short stretch of itself, a gentle
+  /// bend over a long one that averages out a vision chain's pixel steps. The core (`core`,
+  /// where a thinned crossing kinks the chain) is always left out. The fit spans both sides of
+  /// `a`, so a bend of constant curvature through `a` costs nothing (the fitted slope of a
+  /// symmetric sample is the tangent); a bend that changes at `a` biases it (one-sided fits,
+  /// tried, extrapolate worse across the core). At most four fits.
+  /// Complexity: O(vertices within w_max).
+  template <class = void>
+  [[nodiscard]] Eigen::Vector2d adaptive_direction(double a, double w_max, double w_min,
+                                                   double core, double max_turn) const noexcept {
+    double w = w_max, kappa = 0;
+    Eigen::Vector2d d = fit(a, w, core, &kappa, 0, nullptr);
+    for (int k = 0; k < 3; ++k) {
+      if (!(kappa * w > max_turn)) break;
+      const double next = std::max(w_min, max_turn / kappa);
+      if (!(next < 0.9 * w)) break;
+      w = next;
+      d = fit(a, w, core, &kappa, 0, nullptr);
+    }
+    return d;
+  }
+
+  /// The nearest point to `q` of the rope between arc positions `a0` < `a1`, as its arc
+  /// position and distance. Complexity: O(vertices between a0 and a1).
+  struct nearest_arc {
+    double arc = 0;
+    double distance = 0;
+  };
+  template <class = void>
+  [[nodiscard]] nearest_arc nearest_between(const Eigen::Vector2d& q, double a0,
+                                            double a1) const noexcept {
+    a0 = std::clamp(a0, 0.0, length());
+    a1 = std::clamp(a1, a0, length());
+    const auto& arc_ = curve_.arcs();
+    const auto& pts_ = curve_.points();
+    nearest_arc best{a0, (q - at(a0)).norm()};
+    const double d1 = (q - at(a1)).norm();
+    if (d1 < best.distance) best = {a1, d1};
+    // Pieces [i, i+1] overlapping (a0, a1), clipped to it.
+    auto i =
+        static_cast<std::size_t>(std::upper_bound(arc_.begin(), arc_.end(), a0) - arc_.begin());
+    i = i > 0 ? i - 1 : 0;
+    for (; i + 1 < pts_.size() && arc_[i] < a1; ++i) {
+      const double s0 = std::max(a0, arc_[i]), s1 = std::min(a1, arc_[i + 1]);
+      if (!(s1 > s0)) continue;
+      const Eigen::Vector2d p0 = at(s0), p1 = at(s1), d = p1 - p0;
+      const double l2 = d.squaredNorm();
+      const double t = l2 > 0 ? std::clamp((q - p0).dot(d) / l2, 0.0, 1.0) : 0.0;
+      const double dist = (q - (p0 + t * d)).norm();
+      if (dist < best.distance) best = {s0 + t * (s1 - s0), dist};
+    }
+    return best;
   }
 
   /// Unit tracing direction at arc position `a`: the chord from `a − w` to `a + w` (clamped to
