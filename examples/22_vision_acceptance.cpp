@@ -7,7 +7,9 @@
 //
 //   example_22_vision_acceptance [N]     (default 40, 18 under ASan; docs/vision.md records
 //                                        N = 1000)
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <ctime>
 #include <iostream>
@@ -24,6 +26,15 @@ double cpu_seconds() {
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
+
+// Stage 9's heights and the rope width, for the lift statistics (docs/vision.md, stage 9's
+// `min_lift`).
+struct lift_keeper : kpo::pipeline_visitor {
+  std::vector<kpo::crossing_heights> heights;
+  double width = 0;
+  void on_skeleton(const kpo::image_u8&, double w) { width = w; }
+  void on_heights(const std::vector<kpo::crossing_heights>& h) { heights = h; }
+};
 
 }  // namespace
 
@@ -45,6 +56,7 @@ int main(int argc, char** argv) {
   int exact = 0, wrong = 0, rejected = 0, crashed = 0, not_generated = 0;
   std::vector<int> per_count(9, 0), per_count_ok(9, 0);
   std::vector<double> times;
+  std::vector<double> lifts;  // every crossing's height difference (rope widths)
   for (int i = 0; i < n; ++i) {
     kpo::rope_generator_config cfg;
     cfg.crossings = i % 9;
@@ -63,7 +75,11 @@ int main(int argc, char** argv) {
                              " crossings, " + std::to_string(static_cast<int>(width_px)) + " px)";
     try {
       const double t0 = cpu_seconds();
-      const kpo::kdata k = kpo::extract_kdata(f.image.view(), cam, opt, ws);
+      lift_keeper lk;
+      const kpo::kdata k = kpo::extract_kdata(f.image.view(), cam, opt, ws, lk);
+      for (const auto& h : lk.heights)
+        lifts.push_back(std::abs(h.median[0] - h.median[1]) * cam.height_scale() /
+                        (lk.width * cam.meters_per_pixel()));
       times.push_back(cpu_seconds() - t0);
       if (kpo::kdata_to_pdata(k) == g->truth_pdata) {
         ++exact;
@@ -93,6 +109,10 @@ int main(int argc, char** argv) {
   for (int m = 0; m < 9; ++m)
     std::cout << ' ' << m << ':' << per_count_ok[static_cast<std::size_t>(m)] << '/'
               << per_count[static_cast<std::size_t>(m)];
+  std::sort(lifts.begin(), lifts.end());
+  if (!lifts.empty())
+    std::cout << "\nheight difference at the crossings (rope widths): min " << lifts.front()
+              << ", 1 % " << lifts[lifts.size() / 100] << ", median " << lifts[lifts.size() / 2];
   std::cout << '\n';
   return (crashed == 0 && tried > 0 && 100 * exact >= 99 * tried) ? 0 : 1;
 }

@@ -73,7 +73,19 @@ TEST_CASE("shallow crossings: 20 and 30 degrees read exactly, over/under include
       const auto& t = lr.t;
       REQUIRE(t.crossings.size() == 1);
       const kpo::frame f = kpo::test::toy_frame(t);
-      const kpo::kdata k = kpo::extract_kdata(f.view(), kpo::camera{}, {});
+      // The toy renderer lifts the upper strand over ±2 w of its passage only: at 30° stage 9's
+      // samples, beyond the 4-w-long overlap, see it within a few tenths of a millimetre of the
+      // lower strand — a near-tie, which the default minimum rejects by name. Without the
+      // minimum the (noise-free) toy's near-tie is read the right way round.
+      try {
+        const kpo::kdata d = kpo::extract_kdata(f.view(), kpo::camera{}, {});
+        CHECK(d.points.size() == 4);
+      } catch (const kpo::invalid_image& e) {
+        CHECK_THAT(e.what(), Catch::Contains("cannot tell which strand is on top"));
+      }
+      kpo::pipeline_options no_minimum;
+      no_minimum.vertical.min_lift = 0;
+      const kpo::kdata k = kpo::extract_kdata(f.view(), kpo::camera{}, no_minimum);
       REQUIRE(k.points.size() == 4);
       const auto passages = kpo::test::toy_passages(t);
       const bool upper1 = k.points[1].kind == kpo::point_kind::upper;
@@ -173,4 +185,56 @@ TEST_CASE("strand images: bad configurations are refused by name", "[vision][gen
   cfg.rope_width = 100;
   CHECK_THROWS_AS(kpo::testing::try_strand_image(cfg, 1, kpo::testing::strand_image_camera(cfg)),
                   kpo::invalid_input);
+}
+
+// Frames example_23_strand_acceptance misread before stage 9 refused near-ties (docs/vision.md,
+// stage 9): frame 101 swapped one crossing's over/under (the two strands' median heights 0.095
+// rope widths apart), frames 249 and 389 took a contact band for a shallow crossing whose two
+// "strands" are one rope high (0.03 and 0.09 widths apart). Each must now be read exactly or
+// rejected by name; the near-tie ones are rejected naming the crossing. (Frame 83, 0.14 w apart,
+// is above the 0.1 w minimum and still misread; see docs/vision.md, Known limits.)
+TEST_CASE("strand images: the misread frames of the acceptance count are rejected by name",
+          "[vision][generator][regression]") {
+  for (const int i : {101, 249, 389}) {
+    // example_23_strand_acceptance's configuration of frame i.
+    kpo::testing::strand_image_config cfg;
+    cfg.rope_width = 6 + (i * 7919) % 7;
+    cfg.loops = 1 + i % 2;
+    cfg.touch = i % 10 == 9;
+    if (i % 2 == 0) cfg.max_angle = 30;
+    const kpo::camera cam = kpo::testing::strand_image_camera(cfg);
+    const auto g = kpo::testing::try_strand_image(cfg, 5000 + static_cast<unsigned>(i), cam);
+    REQUIRE(g);
+    CAPTURE(i);
+    kpo::pipeline_options opt;
+    opt.start = g->truth_kdata.points.front().table;
+    try {
+      const kpo::kdata k = kpo::extract_kdata(g->image.view(), cam, opt);
+      CHECK(kpo::kdata_to_pdata(k) == g->truth_pdata);
+    } catch (const kpo::invalid_image& e) {
+      CHECK_THAT(e.what(), Catch::Contains("cannot tell which strand is on top at the crossing"));
+    }
+  }
+}
+
+TEST_CASE("stage 9 refuses a height difference under its minimum by name",
+          "[vision][vertical][example]") {
+  // Frame 101 of the acceptance count: with no minimum its near-tie crossing is guessed (and
+  // wrongly: the truth has the other strand on top); the default minimum, 0.1 rope widths,
+  // refuses it.
+  kpo::testing::strand_image_config cfg;
+  cfg.rope_width = 6 + (101 * 7919) % 7;
+  cfg.loops = 2;
+  const kpo::camera cam = kpo::testing::strand_image_camera(cfg);
+  const auto g = kpo::testing::try_strand_image(cfg, 5101, cam);
+  REQUIRE(g);
+  kpo::pipeline_options opt;
+  opt.start = g->truth_kdata.points.front().table;
+  opt.vertical.min_lift = 0;
+  CHECK(kpo::kdata_to_pdata(kpo::extract_kdata(g->image.view(), cam, opt)) != g->truth_pdata);
+  opt.vertical.min_lift = kpo::vertical_options{}.min_lift;
+  CHECK_THROWS_WITH(
+      kpo::extract_kdata(g->image.view(), cam, opt),
+      Catch::Contains("cannot tell which strand is on top at the crossing at pixel") &&
+          Catch::Contains("differ by less than"));
 }

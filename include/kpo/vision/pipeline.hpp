@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <concepts>
 #include <cstdint>
@@ -252,7 +253,10 @@ template <PipelineVisitor V>
   std::vector<crossing_heights> heights;
   std::vector<bool> upper;
   try {
-    upper = vertical_positions(rope, frame.height, w, opt.vertical, &heights);
+    vertical_options vo = opt.vertical;
+    vo.min_difference =
+        std::max(vo.min_difference, vo.min_lift * w * cam.meters_per_pixel() / cam.height_scale());
+    upper = vertical_positions(rope, frame.height, w, vo, &heights);
   } catch (...) {
     vis.on_heights(heights);
     throw;

@@ -28,6 +28,17 @@ struct vertical_options {
   double stretch = 1.5;
   /// Radius of the disc of height pixels read around each chain point.
   double radius = 0.25;
+  /// The smallest difference between the two strands' median heights, in height-image units,
+  /// that decides which is on top; a smaller one is rejected by name ("cannot tell which strand
+  /// is on top") rather than guessed — noise decides a near-tie, and a near-tie is what two
+  /// strands lying side by side give where a contact band was taken for a shallow crossing.
+  /// `vertical_positions` reads only this; `extract_kdata` raises it to `min_lift` rope widths.
+  double min_difference = 0;
+  /// The same as a fraction of the rope width (a strand lying over another is lifted by about
+  /// its thickness), turned into height units by `extract_kdata` through the camera. The
+  /// acceptance counts' smallest differences at correctly read crossings and at misread ones are
+  /// in docs/vision.md (stage 9).
+  double min_lift = 0.1;
 };
 
 /// The heights stage 9 compared at one crossing.
@@ -59,7 +70,8 @@ inline double median_in_place(std::vector<std::uint16_t>& v) {
 /// (`result[p-1]`), and the heights compared if `heights` is given.
 /// Complexity O(crossings · stretch · radius²).
 /// @throws invalid_image naming the crossing's pixel if a strand has no height data there
-/// (even over a doubled stretch), or both strands have the same median height.
+/// (even over a doubled stretch), or the two strands' median heights differ by no more than
+/// `opt.min_difference` (at least: they are equal).
 [[nodiscard]] inline std::vector<bool> vertical_positions(
     const traced_rope& rope, const view_u16& height, double rope_width,
     const vertical_options& opt = {}, std::vector<crossing_heights>* heights = nullptr) {
@@ -131,6 +143,15 @@ inline double median_in_place(std::vector<std::uint16_t>& v) {
       detail::raise<invalid_image>("cannot tell which strand is on top at the crossing at pixel " +
                                    detail::pixel_text(c.centre.x(), c.centre.y()) +
                                    ": both have median height " + std::to_string(ch.median[0]));
+    if (!(std::abs(ch.median[0] - ch.median[1]) > opt.min_difference)) {
+      if (heights) (*heights)[k] = ch;
+      detail::raise<invalid_image>("cannot tell which strand is on top at the crossing at pixel " +
+                                   detail::pixel_text(c.centre.x(), c.centre.y()) +
+                                   ": median heights " + std::to_string(ch.median[0]) + " and " +
+                                   std::to_string(ch.median[1]) + " differ by less than " +
+                                   std::to_string(opt.min_difference) +
+                                   " (a strand over another lies higher by about its thickness)");
+    }
     const int top = ch.median[0] > ch.median[1] ? 0 : 1;
     upper[static_cast<std::size_t>(c.passages[static_cast<std::size_t>(top)] - 1)] = true;
     if (heights) (*heights)[k] = ch;
