@@ -34,6 +34,7 @@
 #include "kpo/sim/mujoco/random_rope.hpp"
 #include "kpo/sim/mujoco/rope_in_state.hpp"
 #include "kpo/sim/mujoco/world.hpp"
+#include "kpo/testing/closed_loop_setup.hpp"
 
 namespace {
 
@@ -81,11 +82,8 @@ trial_result run_trial(const bundled_demonstration& b, const plan& pl, std::uint
   trial_result out;
   const double cpu0 = thread_cpu_seconds();
   random_engine rng(seed);
-  workcell cell = default_workcell();
-  cell.main.home = Eigen::VectorXd::Zero(7);
-  cell.helper.home = Eigen::VectorXd::Zero(7);
-  mujoco_world_config cfg = mujoco_world_config::from(cell);
-  cfg.rope.links = std::max(cfg.rope.links, 64);
+  const workcell cell = upright_workcell();
+  mujoco_world_config cfg = closed_loop_world_config(cell);
   cfg.rope.friction *= rng.uniform(0.8, 1.2);
   cfg.table_friction *= rng.uniform(0.8, 1.2);
   try {
@@ -98,8 +96,7 @@ trial_result run_trial(const bundled_demonstration& b, const plan& pl, std::uint
     mujoco_top_camera cam(world, cc);
     const frame bg = cam.background(rng.bits());
     mujoco_arm main(world, arm_id::main), helper(world, arm_id::helper);
-    workcell_planner planner{cell, {}, {}};
-    planner.options.motion.path.speed_scale = 0.2;
+    const workcell_planner planner = closed_loop_planner(cell);
     executor_options opt;
     opt.vision.background = bg.view();
     opt.clock = [&] { return world.time(); };

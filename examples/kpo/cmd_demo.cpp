@@ -11,6 +11,7 @@
 // "steps": [...], "decisions": [...], "simulated_s": T, "report": PATH}.
 // Exit 0 when the demonstrated knot was tied, 1 when not, 2 for bad input (or no MuJoCo).
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,7 @@
 #include "kpo/sim/mujoco/camera.hpp"
 #include "kpo/sim/mujoco/rope_in_state.hpp"
 #include "kpo/sim/mujoco/world.hpp"
+#include "kpo/testing/closed_loop_setup.hpp"
 #endif
 
 namespace {
@@ -67,27 +69,22 @@ int run(kpo::tool::context& ctx) {
   const kpo::demonstration& demo = it->demo;
 
   // The plan: the demonstration's states read as K-data, their moves identified.
-  std::vector<kpo::kdata> ks;
-  for (const kpo::demonstration_state& s : demo.states) ks.push_back(s.k);
-  const kpo::planning_result planned = kpo::plan_from_kdata(ks);
-  if (!planned.ok()) throw kpo::invalid_input("the bundled demonstration '" + knot + "' does not plan");
-  const kpo::plan& pl = planned.plan;
+  const std::optional<kpo::plan> planned = kpo::plan_of_demonstration(demo);
+  if (!planned) throw kpo::invalid_input("the bundled demonstration '" + knot + "' does not plan");
+  const kpo::plan& pl = *planned;
 
   // The workcell with both arms resting upright (out of the camera's view), its MuJoCo world
-  // with the rope in 64 links (docs/simulation.md: knots need links of about 1.5 diameters).
-  kpo::workcell cell = kpo::default_workcell();
-  cell.main.home = Eigen::VectorXd::Zero(7);
-  cell.helper.home = Eigen::VectorXd::Zero(7);
-  kpo::mujoco_world_config cfg = kpo::mujoco_world_config::from(cell);
-  cfg.rope.links = std::max(cfg.rope.links, 64);
+  // with the rope in 64 links (docs/simulation.md: knots need links of about 1.5 diameters),
+  // the planner with the over-crossing scaled to the 0.8 m rope (docs/closed-loop.md).
+  const kpo::workcell cell = kpo::upright_workcell();
+  const kpo::mujoco_world_config cfg = kpo::closed_loop_world_config(cell);
   kpo::mujoco_world world(cfg);
   world.place_rope(kpo::place_rope_layout(cfg, demo.states.front().centreline, seed));
   world.advance(1.0);
   kpo::mujoco_top_camera cam(world);
   const kpo::frame bg = cam.background(seed);
   kpo::mujoco_arm main(world, kpo::arm_id::main), helper(world, kpo::arm_id::helper);
-  kpo::workcell_planner planner{cell, {}, {}};
-  planner.options.motion.path.speed_scale = 0.2;
+  const kpo::workcell_planner planner = kpo::closed_loop_planner(cell);
   kpo::executor_options opt;
   opt.vision.background = bg.view();
   opt.clock = [&] { return world.time(); };

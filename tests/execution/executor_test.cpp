@@ -12,20 +12,13 @@
 #include "execution/workcell_demo.hpp"
 #include "kpo/execution.hpp"
 #include "kpo/robot/recording_backend.hpp"
+#include "kpo/testing/closed_loop_setup.hpp"
 #include "kpo/sim/rope_renderer.hpp"
 
 using namespace kpo;
 using namespace kpo::test_exec;
 
 namespace {
-
-// The arms rest upright: out of any camera's view, as the loop needs.
-workcell upright_cell() {
-  workcell c = default_workcell();
-  c.main.home = Eigen::VectorXd::Zero(7);
-  c.helper.home = Eigen::VectorXd::Zero(7);
-  return c;
-}
 
 // The bundled overhand and its plan, built once.
 struct demo_fixture {
@@ -35,7 +28,7 @@ struct demo_fixture {
 const demo_fixture& fixture() {
   static const demo_fixture f = [] {
     demonstration d = overhand_demonstration();
-    std::optional<plan> p = plan_of(d);
+    std::optional<plan> p = plan_of_demonstration(d);
     REQUIRE(p);
     return demo_fixture{std::move(d), std::move(*p)};
   }();
@@ -85,7 +78,7 @@ struct order_visitor : executor_visitor {
 };
 
 struct rig {
-  workcell cell = upright_cell();
+  workcell cell = upright_workcell();
   std::ostringstream log;
   recording_backend main{log, "main", cell.main.home};
   recording_backend helper{log, "helper", cell.helper.home};

@@ -109,6 +109,10 @@ struct workcell_planner {
   kpo::workcell cell;
   step_options options;
   undo_options undo;
+  /// The offsets of the grasp rules (the thesis' 5 cm; docs/manipulation.md) and of the
+  /// destination rule: how far past C the grasp point is put down.
+  double grasp_offset = 0.05;
+  double destination_offset = 0.05;
 
   [[nodiscard]] step_options options_for(const step_attempt& a) const {
     step_options o = options;
@@ -120,10 +124,12 @@ struct workcell_planner {
                                     const frame_heights& h, const Eigen::VectorXd& main_q,
                                     const Eigen::VectorXd& helper_q, const step_attempt& a) const {
     const step_options o = options_for(a);
+    const thesis_destination_rule dest{destination_offset};
     if (a.minimum_offset_grasp)
       return plan_step_motion(pl, step, present, h, cell, main_q, helper_q, o,
-                              minimum_offset_grasp_rule{}, thesis_destination_rule{});
-    return plan_step_motion(pl, step, present, h, cell, main_q, helper_q, o);
+                              minimum_offset_grasp_rule{grasp_offset}, dest);
+    return plan_step_motion(pl, step, present, h, cell, main_q, helper_q, o,
+                            thesis_grasp_rule{grasp_offset}, dest);
   }
 
   [[nodiscard]] step_plan plan_undo(const kdata& present, rope_terminal t, const frame_heights& h,
@@ -137,8 +143,9 @@ struct workcell_planner {
     const ksegment& ts = segment(present, start ? 1 : n + 1);
     const double len = segment_length(ts);
     const double tail = len;
-    const double g = a.minimum_offset_grasp ? minimum_offset_grasp_rule{}.grasp_arc(tail, len)
-                                            : thesis_grasp_rule{}.grasp_arc(tail, len);
+    const double g = a.minimum_offset_grasp
+                         ? minimum_offset_grasp_rule{grasp_offset}.grasp_arc(tail, len)
+                         : thesis_grasp_rule{grasp_offset}.grasp_arc(tail, len);
     const double fg = std::clamp(start ? g / len : 1 - g / len, 0.0, 1.0);
     const Eigen::Vector2d gp = point_at_fraction(ts, fg);
     Eigen::Vector2d ug = direction_at_fraction(ts, fg);
