@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,33 +17,17 @@
 #include "kpo/sim/mujoco/camera.hpp"
 #include "kpo/sim/mujoco/rope_in_state.hpp"
 #include "kpo/sim/mujoco/world.hpp"
+#include "kpo/testing/closed_loop_setup.hpp"
 
 using namespace kpo;
 
 namespace {
 
-// The workcell with both arms resting upright (all joints zero): out of the camera's view.
-workcell upright_cell() {
-  workcell c = default_workcell();
-  c.main.home = Eigen::VectorXd::Zero(7);
-  c.helper.home = Eigen::VectorXd::Zero(7);
-  return c;
-}
-
-// The world of `cell` with the rope in 64 links (knots need links of about 1.5 diameters).
-mujoco_world_config world_config(const workcell& cell) {
-  mujoco_world_config c = mujoco_world_config::from(cell);
-  c.rope.links = 64;
-  return c;
-}
-
-// The plan of a demonstration, from its states' exact K-data.
+// The plan of a demonstration (it must plan).
 plan plan_of(const demonstration& d) {
-  std::vector<kdata> ks;
-  for (const demonstration_state& s : d.states) ks.push_back(s.k);
-  planning_result r = plan_from_kdata(ks);
-  REQUIRE(r.ok());
-  return r.plan;
+  std::optional<plan> p = plan_of_demonstration(d);
+  REQUIRE(p);
+  return *p;
 }
 
 // Prints a run for the test log.
@@ -85,8 +70,8 @@ static_assert(RobotBackend<slipping_arm>);
 }  // namespace
 
 TEST_CASE("closed loop: the robot ties the demonstrated overhand knot seen through its camera", "[mujoco]") {
-  const workcell cell = upright_cell();
-  const mujoco_world_config cfg = world_config(cell);
+  const workcell cell = upright_workcell();
+  const mujoco_world_config cfg = closed_loop_world_config(cell);
   const demonstration demo = overhand_demonstration();
   const plan pl = plan_of(demo);
   REQUIRE(pl.knot->name == std::optional<std::string>("3_1"));
@@ -96,8 +81,7 @@ TEST_CASE("closed loop: the robot ties the demonstrated overhand knot seen throu
   mujoco_top_camera cam(world);
   const kpo::frame bg = cam.background(1);
   mujoco_arm main(world, arm_id::main), helper(world, arm_id::helper);
-  workcell_planner planner{cell, {}, {}};
-  planner.options.motion.path.speed_scale = 0.2;
+  const workcell_planner planner = closed_loop_planner(cell);
   executor_options opt;
   opt.vision.background = bg.view();
   opt.clock = [&] { return world.time(); };
@@ -127,8 +111,8 @@ TEST_CASE("closed loop: the robot ties the demonstrated overhand knot seen throu
 }
 
 TEST_CASE("closed loop: a grasp released early is seen and recovered by replanning", "[mujoco]") {
-  const workcell cell = upright_cell();
-  const mujoco_world_config cfg = world_config(cell);
+  const workcell cell = upright_workcell();
+  const mujoco_world_config cfg = closed_loop_world_config(cell);
   const demonstration demo = overhand_demonstration();
   plan pl = plan_of(demo);
   // The first step only (a loop of the end over the rope): its last state is the goal.
@@ -145,8 +129,7 @@ TEST_CASE("closed loop: a grasp released early is seen and recovered by replanni
   slipping_arm main{mujoco_arm(world, arm_id::main)};
   main.fraction = 0.05;
   mujoco_arm helper(world, arm_id::helper);
-  workcell_planner planner{cell, {}, {}};
-  planner.options.motion.path.speed_scale = 0.2;
+  const workcell_planner planner = closed_loop_planner(cell);
   executor_options opt;
   opt.vision.background = bg.view();
   opt.clock = [&] { return world.time(); };
@@ -165,7 +148,10 @@ TEST_CASE("closed loop: a grasp released early is seen and recovered by replanni
   CHECK_THAT(r.decisions[1].text, Catch::Contains("replanning from no crossing: found no move needed reaching plan state 0"));
   CHECK(r.steps[1].plan_step == 1);
   CHECK(r.steps[1].frame_before == r.steps[0].frame_after);
-  if (!r.outcome.success) WARN("after the slip the loop did not complete the step: " + r.outcome.message);
+  // ... and completed it: the camera saw the loop (with the over-crossing scaled to the rope,
+  // docs/closed-loop.md#over-crossing).
+  CHECK(r.outcome.success);
+  CHECK(r.steps.back().status == step_outcome::matched);
 }
 
 TEST_CASE("closed loop: a knot too small for the robot's rope is reported, not attempted", "[mujoco]") {
@@ -185,8 +171,8 @@ TEST_CASE("closed loop: a knot too small for the robot's rope is reported, not a
   const planning_result planned = plan_from_kdata(ks);
   REQUIRE(planned.ok());
   REQUIRE(planned.plan.knot->name == std::optional<std::string>("3_1"));
-  const workcell cell = upright_cell();
-  const mujoco_world_config cfg = world_config(cell);
+  const workcell cell = upright_workcell();
+  const mujoco_world_config cfg = closed_loop_world_config(cell);
   mujoco_world world(cfg);
   world.place_rope(place_rope_layout(cfg, demo.states[0].centreline, 7));
   world.advance(0.5);
@@ -194,7 +180,7 @@ TEST_CASE("closed loop: a knot too small for the robot's rope is reported, not a
   const Eigen::VectorXd q0 = world.joints(arm_id::main);
   mujoco_top_camera cam(world);
   mujoco_arm main(world, arm_id::main), helper(world, arm_id::helper);
-  workcell_planner planner{cell, {}, {}};
+  const workcell_planner planner = closed_loop_planner(cell);
   const run_record r = execute_plan(planned.plan, cam, cam.camera_model(), main, helper, planner);
   print(r);
   CHECK_FALSE(r.outcome.attempted);
