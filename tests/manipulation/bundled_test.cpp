@@ -30,14 +30,10 @@ void run_demo(const kpo::demonstration& d) {
         kpo::plan_step_motion(w.pl, static_cast<int>(i + 1), present, fh, cell, qm, qh);
     INFO(sp.failure());
     const bool under = w.pl.steps[i].cross->direction == kpo::level::lower;
-    // Over-crossings keep the arms clear; an under-crossing either keeps the 2 cm margin
-    // along both trajectories or is reported as arms_too_close, naming the links, and never
-    // executed (the arms then stay where they are).
-    if (under && sp.status == kpo::step_status::arms_too_close) {
-      CHECK_THAT(sp.failure(), Catch::Contains("the arms come within"));
-      ++under_too_close;
-      continue;
-    }
+    // Every step keeps the arms 2 cm apart, the under-crossings (lift and swing aside)
+    // included (regression: all of them were refused arms_too_close under the arch
+    // choreography).
+    if (under && sp.status == kpo::step_status::arms_too_close) ++under_too_close;
     REQUIRE(sp.ok());
     CHECK(std::min(sp.motion.clearance.min_link, sp.motion.clearance.min_hand) >= 0.02);
     under_clear += under;

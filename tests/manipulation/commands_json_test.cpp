@@ -17,7 +17,7 @@ TEST_CASE("commands JSON: round trip of an under-crossing and the documented for
   const auto cmds = kpo::cross_commands(r, st.rope.truth_kdata, ch);
   const nlohmann::ordered_json j = kpo::commands_to_json(cmds);
   CHECK(j[0].dump().rfind("{\"arm\":\"helper\",\"cmd\":\"grasp_rope\",\"x\":", 0) == 0);
-  CHECK(j[1].dump() == "{\"arm\":\"helper\",\"cmd\":\"lift_rope\",\"dz\":0.06}");
+  CHECK(j[1].dump() == "{\"arm\":\"helper\",\"cmd\":\"lift_rope\",\"dz\":0.1}");
   CHECK(j.back().dump() == "{\"arm\":\"helper\",\"cmd\":\"release_rope\"}");
   // through text, exactly (doubles print round-trippably)
   const auto back = kpo::commands_from_json(nlohmann::json::parse(j.dump()));

@@ -10,6 +10,7 @@
 #include <limits>
 #include <string>
 #include <vector>
+#include <cstdio>
 
 #include "kpo/manipulation/commands.hpp"
 #include "kpo/manipulation/motion.hpp"
@@ -25,19 +26,14 @@ struct step_options {
   command_options commands;
   motion_options motion;  ///< `motion.min_clearance` is the arms' margin
   capsule_model capsules;
-  /// Under-crossings whose arms come closer than `motion.min_clearance` try other helper
-  /// grasps (`plan_step_motion`).
-  bool try_helper_grasps = true;
-  /// The helper grasps tried: every `helper_step` [m] of arc along the crossed segment from
-  /// `commands.helper_offset` on, on either side of C (within `commands.helper_margin`).
-  double helper_step = 0.025;
-  /// The arch of a helper grasp farther from C than `commands.helper_offset` rises at least
-  /// this much per metre of its distance from C, so that the lifted strand still stands above
-  /// the table at C.
-  double arch_slope = 0.5;
-  double max_arch = 0.20;  ///< [m]
-  /// At most this many helper grasps are planned in full (after the cheap static test).
-  std::size_t max_helper_grasps = 4;
+  /// Under-crossings whose arms come closer than `motion.min_clearance` with the rule's park
+  /// point try the others (`plan_step_motion`).
+  bool try_park_points = true;
+  /// The park points tried: every direction of `strand_park_angles` at each of these distances
+  /// from H [m].
+  std::vector<double> aside_distances = {0.14, 0.18, 0.22, 0.26};
+  /// At most this many park points are planned in full (after the cheap static test).
+  std::size_t max_park_points = 4;
 };
 
 /// Whether a plan step is executable, and if not, why.
@@ -114,13 +110,14 @@ inline std::vector<Eigen::Vector3d> hand_trace(const hand_path& h, double step) 
 /// the point out of reach (`step_status::unreachable`), else the path failure
 /// (`no_joint_path`).
 ///
-/// Under-crossings: the helper's grasp H is chosen against the two arms' clearance
-/// (docs/manipulation.md#under-crossings). The rule's own H is planned first; when the arms come
-/// closer than `motion.min_clearance`, H is tried every `helper_step` of arc along the crossed
-/// segment on either side of C (the arch rising with the distance from C, `arch_slope`), each
-/// first screened statically — the helper holding the arch, joints nearest its present ones,
-/// against every third sample of the main arm's path — and the passing ones planned, nearest C
-/// first (at most `max_helper_grasps`); then the nearest with `plan_motion`'s elbow search.
+/// Under-crossings (lift and swing aside, docs/manipulation.md#under-crossings): the park point
+/// of the lifted strand is chosen against the two arms' clearance. The rule's own
+/// (`strand_park_point`) is planned first; when the arms come closer than `motion.min_clearance`,
+/// every direction of `strand_park_angles` at every `aside_distances` is screened — the lifted
+/// strand `path_clearance` clear of the terminal's trace in top view, then statically: the
+/// helper holding the strand there, joints nearest its present ones, against every third sample
+/// of the main arm's path — and the passing ones planned, the largest static gap first (at most
+/// `max_park_points`); then the first with `plan_motion`'s elbow search.
 /// When none keeps the margin, `status` is `arms_too_close` and `motion` is the clearest one
 /// tried, never to be executed (`execute_motion` refuses it).
 /// @throws invalid_command for a step out of range, a step that is not a Cross move, a
@@ -158,20 +155,29 @@ template <HeightSource H, GraspRule GR = thesis_grasp_rule, DestinationRule DR =
   };
   const bool under = out.parameters.cross_move.direction == level::lower;
   motion_options quick = opt.motion;  // first without the elbow search (docs/manipulation.md)
-  if (under && opt.try_helper_grasps) quick.clearance_search = 0;
-  step_motion first = plan_motion(cell, out.commands, main_q, helper_q, quick, opt.capsules);
-  if (!under || !opt.try_helper_grasps || !first.planned() || first.ok())
-    return finish(std::move(first));
+  if (under && opt.try_park_points) quick.clearance_search = 0;
+  if (!under || !opt.try_park_points)
+    return finish(plan_motion(cell, out.commands, main_q, helper_q, quick, opt.capsules));
 
-  // Under-crossing with the arms too close: other helper grasps along the crossed segment,
-  // screened statically (the helper holding the arch, its joints nearest its present ones,
-  // against the main arm's path), then planned in full, nearest C first.
-  const joint_trajectory& mt = first.paths[0].trajectory;
+  // Under-crossing: the main arm's motion does not depend on the park point. Plan it alone,
+  // then screen the park points — the lifted strand clear of the hand's trace and of the rope
+  // ahead of it in top view, P clear of the hand trace, the helper able to hold the strand
+  // there (joints nearest its present ones), statically clear of every third sample of the
+  // main arm's whole motion — and plan the passing ones in full: the rule's own first, then
+  // the nearest to H, the largest static gap first among equals.
+  std::vector<robot_command> main_only;
+  for (const robot_command& c : out.commands)
+    if (arm_of(c) == arm_id::main) main_only.push_back(c);
+  const step_motion lone = plan_motion(cell, main_only, main_q, helper_q, quick, opt.capsules);
+  if (!lone.planned()) return finish(plan_motion(cell, out.commands, main_q, helper_q, quick, opt.capsules));
   std::vector<std::array<capsule, 8>> main_caps;
-  for (std::size_t k = 0; k < mt.q.size(); k += 3)
-    main_caps.push_back(arm_capsules(cell.main.model, mt.q[k], opt.capsules));
-  main_caps.push_back(arm_capsules(cell.main.model, mt.q.back(), opt.capsules));
-  const auto static_gap = [&](const Eigen::VectorXd& qh, double stop_below) {
+  for (const motion_action& a : lone.actions)
+    if (const auto* t = std::get_if<joint_trajectory>(&a.what)) {
+      for (std::size_t k = 0; k < t->q.size(); k += 3)
+        main_caps.push_back(arm_capsules(cell.main.model, t->q[k], opt.capsules));
+      main_caps.push_back(arm_capsules(cell.main.model, t->q.back(), opt.capsules));
+    }
+  const auto static_gap = [&](const Eigen::VectorXd& qh) {
     const std::array<capsule, 8> ch = arm_capsules(cell.helper.model, qh, opt.capsules);
     double g = std::numeric_limits<double>::infinity();
     for (const auto& cm : main_caps)
@@ -183,68 +189,76 @@ template <HeightSource H, GraspRule GR = thesis_grasp_rule, DestinationRule DR =
           if (lb >= g) continue;
           g = std::min(g, segment_distance(cm[i].a, cm[i].b, ch[j].a, ch[j].b) - cm[i].radius -
                               ch[j].radius);
-          if (g < stop_below) return g;
+          if (g < opt.motion.min_clearance) return g;
         }
     return g;
   };
-  const Eigen::Vector2d c = out.parameters.cross.position.head<2>();
-  const double seg_len = segment_length(segment(present, out.parameters.cross_move.segment));
   struct candidate {
     std::vector<robot_command> commands;
-    double from_c = 0;
+    double aside = 0;
     double gap = 0;
+    bool rule = false;
   };
   std::vector<candidate> cands;
-  if (!(opt.helper_step > 0) || !std::isfinite(opt.helper_step))
-    detail::raise<invalid_command>("step options: helper_step must be positive");
-  for (double off = opt.commands.helper_offset; off <= seg_len; off += opt.helper_step)
-    for (const int side : {1, -1}) {
-      command_options co = opt.commands;
-      co.helper_offset = off;
-      co.helper_choice = side;
-      const rope_point h = helper_grasp_point(out.parameters, present, heights, co);
-      const double from_c = (h.position.head<2>() - c).norm();
-      co.arch = std::clamp(opt.arch_slope * from_c, opt.commands.arch,
-                           std::max(opt.commands.arch, opt.max_arch));
-      bool seen = false;
-      for (const candidate& x : cands)
-        seen = seen || std::get<grasp_rope>(x.commands.front()).at == h;
-      if (seen || h == std::get<grasp_rope>(out.commands.front()).at) continue;
-      const Eigen::Isometry3d hold =
-          hand_down_pose(h.position + Eigen::Vector3d(0, 0, co.arch), h.theta);
-      srs_ik_options io;
-      io.symmetric_yaw = true;
-      const srs_ik_result r = cell.helper.model.solve(hold, helper_q, io);
-      if (!r.ok()) continue;
-      const double g = static_gap(r.q, opt.motion.min_clearance);
-      cands.push_back({cross_commands(out.parameters, present, heights, co), from_c, g});
+  candidate fallback{{}, 0, -std::numeric_limits<double>::infinity(), false};
+  const rope_point h = helper_grasp_point(out.parameters, present, heights, opt.commands);
+  const auto screen = [&](const command_options& co, const strand_park& park, bool rule) {
+    if (!park.clear(co) || park.column_clearance < co.column_clearance) return;
+    const Eigen::Isometry3d hold = hand_down_pose(
+        Eigen::Vector3d(park.point.x(), park.point.y(), h.position.z() + co.strand_lift), h.theta);
+    srs_ik_options io;
+    io.symmetric_yaw = true;
+    const srs_ik_result ik = cell.helper.model.solve(hold, helper_q, io);
+    const double g = static_gap(ik.q);
+    command_options fixed = co;
+    fixed.aside_angle = park.angle;
+    candidate x{cross_commands(out.parameters, present, heights, fixed), co.aside, g, rule};
+    if (g < opt.motion.min_clearance) {
+      if (g > fallback.gap) fallback = std::move(x);  // the clearest reachable one, to report
+      return;
     }
-  // only the ones that pass, nearest C first
-  std::erase_if(cands, [&](const candidate& x) { return x.gap < opt.motion.min_clearance; });
-  std::stable_sort(cands.begin(), cands.end(),
-                   [](const candidate& a, const candidate& b) { return a.from_c < b.from_c; });
+    cands.push_back(std::move(x));
+  };
+  screen(opt.commands, strand_park_point(out.parameters, present, h, opt.commands), true);
+  for (const double r : opt.aside_distances) {
+    if (!(r > 0) || !std::isfinite(r))
+      detail::raise<invalid_command>("step options: an aside distance is not > 0");
+    for (const double ang : strand_park_angles()) {
+      command_options co = opt.commands;
+      co.aside = r;
+      screen(co, strand_park_at(out.parameters, present, h, ang, co), false);
+    }
+  }
+  std::stable_sort(cands.begin(), cands.end(), [](const candidate& x, const candidate& y) {
+    if (x.rule != y.rule) return x.rule;
+    if (x.aside != y.aside) return x.aside < y.aside;
+    return x.gap > y.gap;
+  });
   const auto gap = [](const step_motion& m) {
     return m.planned() ? std::min(m.clearance.min_link, m.clearance.min_hand)
                        : -std::numeric_limits<double>::infinity();
   };
-  // The helper grasps that pass (nearest C first), then the nearest of them (or the rule's own)
-  // with the elbow search of `plan_motion`.
-  const auto attempt = [&](std::vector<robot_command>& cmds, const motion_options& mo) {
+  step_motion best;
+  best.status = ik_status::unreachable;
+  bool any = false;
+  const auto attempt = [&](const std::vector<robot_command>& cmds, const motion_options& mo) {
     step_motion m = plan_motion(cell, cmds, main_q, helper_q, mo, opt.capsules);
-    if (gap(m) > gap(first)) {
+    if (!any || gap(m) > gap(best)) {
       out.commands = cmds;
-      first = std::move(m);
+      best = std::move(m);
+      any = true;
     }
-    return first.ok();
+    return best.ok();
   };
-  const std::size_t n = std::min(cands.size(), opt.max_helper_grasps);
+  const std::size_t n = std::min(cands.size(), opt.max_park_points);
   for (std::size_t i = 0; i < n; ++i)
-    if (attempt(cands[i].commands, quick)) return finish(std::move(first));
-  if (opt.motion.clearance_search > 0) {
-    std::vector<robot_command> own = cross_commands(out.parameters, present, heights, opt.commands);
-    if (attempt(n > 0 ? cands[0].commands : own, opt.motion)) return finish(std::move(first));
-  }
-  return finish(std::move(first));
+    if (attempt(cands[i].commands, quick)) return finish(std::move(best));
+  // None passed the screen: the clearest reachable one (else the rule's own), to report;
+  // none kept the margin in full: the first with the elbow search of `plan_motion`.
+  if (n == 0) attempt(fallback.commands.empty() ? out.commands : fallback.commands, quick);
+  if (opt.motion.clearance_search > 0 && !best.ok())
+    attempt(n > 0 ? cands[0].commands : std::vector<robot_command>(out.commands), opt.motion);
+  return finish(std::move(best));
 }
 
 }  // namespace kpo

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <iomanip>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -123,8 +124,9 @@ struct work_area_reach {
   s << "<rect x=\"" << X(a.x_min) << "\" y=\"" << Y(a.y_max) << "\" width=\""
     << (a.x_max - a.x_min) * px << "\" height=\"" << (a.y_max - a.y_min) * px
     << "\" fill=\"none\" stroke=\"black\" stroke-width=\"2\"/>\n<text x=\"" << X(a.x_min)
-    << "\" y=\"" << Y(a.y_max) - 6 << "\">work area x in [" << a.x_min << ", " << a.x_max
-    << "], y in [" << a.y_min << ", " << a.y_max << "] m</text>\n";
+    << "\" y=\"" << Y(a.y_max) - 6 << "\">work area x in [" << std::setprecision(2) << a.x_min
+    << ", " << a.x_max << "], y in [" << a.y_min << ", " << a.y_max << "] m</text>\n"
+    << std::setprecision(1);
   // axes
   s << "<line x1=\"" << X(0) << "\" y1=\"" << Y(-0.7) << "\" x2=\"" << X(0.1) << "\" y2=\"" << Y(-0.7)
     << "\" stroke=\"black\"/><text x=\"" << X(0.11) << "\" y=\"" << Y(-0.7) + 4 << "\">x</text>\n<line x1=\""
