@@ -56,6 +56,7 @@ namespace kpo {
 struct step_attempt {
   bool minimum_offset_grasp = false;
   bool fixed_yaw = false;
+  template <class = void>
   [[nodiscard]] std::string text() const {
     return std::string(minimum_offset_grasp ? "minimum-offset grasp" : "thesis grasp") + ", " +
            (fixed_yaw ? "commanded yaw branch" : "free yaw branch");
@@ -65,6 +66,7 @@ struct step_attempt {
 
 /// The attempts of one step, in order: the thesis' grasp rule first, then the minimum-offset
 /// rule, each with the free and then the commanded yaw branch.
+template <class = void>
 [[nodiscard]] inline std::vector<step_attempt> default_attempts() {
   return {{false, false}, {true, false}, {false, true}, {true, true}};
 }
@@ -114,12 +116,14 @@ struct workcell_planner {
   double grasp_offset = 0.05;
   double destination_offset = 0.05;
 
+  template <class = void>
   [[nodiscard]] step_options options_for(const step_attempt& a) const {
     step_options o = options;
     o.motion.path.symmetric_yaw = !a.fixed_yaw;
     return o;
   }
 
+  template <class = void>
   [[nodiscard]] step_plan plan_step(const plan& pl, int step, const kdata& present,
                                     const frame_heights& h, const Eigen::VectorXd& main_q,
                                     const Eigen::VectorXd& helper_q, const step_attempt& a) const {
@@ -132,6 +136,7 @@ struct workcell_planner {
                             thesis_grasp_rule{grasp_offset}, dest);
   }
 
+  template <class = void>
   [[nodiscard]] step_plan plan_undo(const kdata& present, rope_terminal t, const frame_heights& h,
                                     const Eigen::VectorXd& main_q, const Eigen::VectorXd& helper_q,
                                     const step_attempt& a) const {
@@ -182,10 +187,12 @@ struct workcell_planner {
     return out;
   }
 
+  template <class = void>
   [[nodiscard]] Eigen::Vector3d tool_position(arm_id arm, const Eigen::VectorXd& q) const {
     return cell.arm(arm).model.forward(q).translation();
   }
 
+  template <class = void>
   [[nodiscard]] joint_trajectory retreat(arm_id arm, const Eigen::VectorXd& q) const {
     const Eigen::VectorXd& home = cell.arm(arm).home;
     if (home.size() != q.size() || (home - q).cwiseAbs().maxCoeff() < 1e-9) return {};
@@ -238,6 +245,7 @@ struct fit_options {
 /// apart (a tighter loop is a knot size the rope cannot make). The plan's object-level
 /// parameters are relative, so a demonstration of another scale is executed scaled; these are
 /// the sizes that scaling cannot fix. Returns why not, naming the state, or nullopt.
+template <class = void>
 [[nodiscard]] inline std::optional<std::string> check_plan_fits(const plan& pl, double rope_len,
                                                                 double rope_radius,
                                                                 const work_area& area,
@@ -318,6 +326,7 @@ struct executor_options {
 namespace detail {
 
 // The trajectories of `m` per arm on one time axis through all actions (see executed_step).
+template <class = void>
 inline std::array<joint_trajectory, 2> joined_trajectories(const step_motion& m) {
   std::array<joint_trajectory, 2> out;
   double t0 = 0;
@@ -334,6 +343,7 @@ inline std::array<joint_trajectory, 2> joined_trajectories(const step_motion& m)
   return out;
 }
 
+template <class = void>
 inline std::string knot_or_empty(const pdata& p) {
   if (!is_realisable(p)) return {};
   return knot_name_of(p);
@@ -572,6 +582,7 @@ class executor {
 
  private:
   // After a motion that stopped short: both grippers open, both arms back to rest.
+  template <class = void>
   void retreat_arms() {
     (void)main_->gripper(gripper_action::open);
     (void)helper_->gripper(gripper_action::open);
@@ -581,6 +592,7 @@ class executor {
       (void)helper_->execute(t);
   }
 
+  template <class = void>
   [[nodiscard]] frame_view last_view() const {
     if (!last_) detail::raise<invalid_input>("executor: no frame observed yet");
     return last_->view();

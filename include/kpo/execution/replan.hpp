@@ -51,6 +51,7 @@ struct replan_move {
   bool inverse = false;
   pdata expected;
   std::optional<std::size_t> plan_state;
+  template <class = void>
   [[nodiscard]] rope_terminal terminal() const {
     return std::holds_alternative<cs_move>(m) ? rope_terminal::start : rope_terminal::end;
   }
@@ -74,6 +75,7 @@ struct replan_result {
 };
 
 /// A P-data on one line for logs: `σ=2,1 attr=3,4` (`no crossing` when empty).
+template <class = void>
 [[nodiscard]] inline std::string pdata_line(const pdata& p) {
   if (p.empty()) return "no crossing";
   std::string s = "sigma=";
@@ -88,6 +90,7 @@ struct replan_result {
 namespace detail {
 
 // The over-closure knot's name of a realisable state ("" when undetermined).
+template <class = void>
 inline std::string knot_name_of(const pdata& p) {
   const auto k = over_closure_knot(p);
   return k && k->name ? *k->name : std::string();
@@ -95,6 +98,7 @@ inline std::string knot_name_of(const pdata& p) {
 
 // The inverse Cross moves that apply to `p`: the start terminal withdrawn from its first
 // passage's crossing (σ(1) = i+1) and the end terminal from its last (σ(n) = i).
+template <class = void>
 inline std::vector<std::pair<replan_move, pdata>> inverse_cross_moves(const pdata& p) {
   std::vector<std::pair<replan_move, pdata>> out;
   const int n = p.size();
@@ -124,6 +128,7 @@ inline std::vector<std::pair<replan_move, pdata>> inverse_cross_moves(const pdat
 /// its direction, over (`direction = upper`) or under (docs/execution.md#replanning): the
 /// sign of (upper × lower)·z with both strands along the tracing direction; the start
 /// terminal's tracing direction at the crossing is opposite to its heading towards the tip.
+template <class = void>
 [[nodiscard]] inline int cross_sign_of(rope_terminal t, level direction, double argument) {
   const double s = std::sin(argument * 3.14159265358979323846 / 180.0);
   int sign = s > 0 ? 1 : -1;
@@ -136,6 +141,7 @@ inline std::vector<std::pair<replan_move, pdata>> inverse_cross_moves(const pdat
 /// executed with: the move's terminal, segment and direction; `opt.position`; ±`opt.argument`
 /// with the sign that gives the move's crossing sign (`cross_sign_of`); `opt.length`.
 /// @throws invalid_move if `m` is not a Cross move.
+template <class = void>
 [[nodiscard]] inline cross_parameters searched_cross_parameters(const move& m,
                                                                 const replan_options& opt = {}) {
   cross_parameters c;
@@ -167,6 +173,7 @@ inline std::vector<std::pair<replan_move, pdata>> inverse_cross_moves(const pdat
 /// found at the shallowest depth the one leaving the fewest plan steps wins. Bounded by
 /// `max_depth`, `max_states` and `max_seconds`; the result says which bound stopped it.
 /// @throws invalid_pdata if `observed` is not realisable.
+template <class = void>
 [[nodiscard]] inline replan_result replan(const pdata& observed, const plan& pl,
                                           std::size_t from_state, const std::string& target_knot,
                                           const replan_options& opt = {}) {

@@ -51,6 +51,7 @@ enum class step_outcome {
 };
 
 /// "matched", "mismatched", "not executable", "failed" or "vision failed".
+template <class = void>
 [[nodiscard]] inline std::string to_string(step_outcome s) {
   switch (s) {
     case step_outcome::matched: return "matched";

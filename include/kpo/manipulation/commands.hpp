@@ -51,11 +51,13 @@ struct release_rope {
 using robot_command = std::variant<grasp_rope, lift_rope, move_rope, release_rope>;
 
 /// The arm a command names.
+template <class = void>
 [[nodiscard]] inline arm_id arm_of(const robot_command& c) noexcept {
   return std::visit([](const auto& x) { return x.arm; }, c);
 }
 
 /// "grasp_rope", "lift_rope", "move_rope" or "release_rope".
+template <class = void>
 [[nodiscard]] inline std::string command_name(const robot_command& c) {
   switch (c.index()) {
     case 0:
@@ -71,6 +73,7 @@ using robot_command = std::variant<grasp_rope, lift_rope, move_rope, release_rop
 
 /// One-line text form, e.g. `main grasp_rope x=0.5123 y=-0.1020 z=0.0040 theta=1.5708` (metres,
 /// radians), `helper lift_rope dz=0.0600`, `main release_rope`.
+template <class = void>
 [[nodiscard]] inline std::string to_string(const robot_command& c) {
   char buf[160];
   std::string s = to_string(arm_of(c)) + " " + command_name(c);
@@ -88,10 +91,12 @@ using robot_command = std::variant<grasp_rope, lift_rope, move_rope, release_rop
   return s;
 }
 
+template <class = void>
 inline std::ostream& operator<<(std::ostream& os, const robot_command& c) { return os << to_string(c); }
 
 /// Checks a command: finite numbers, θ finite, a lift that is positive.
 /// @throws invalid_command naming the command (index `i`) and the field.
+template <class = void>
 inline void validate_command(const robot_command& c, std::size_t i) {
   const auto bad = [&](const std::string& what) {
     detail::raise<invalid_command>("command " + std::to_string(i + 1) + " (" + command_name(c) +
@@ -345,6 +350,7 @@ template <HeightSource H>
 
 /// The table points the arms must reach for `commands` (grasp and move targets, the approach
 /// and retreat points above them, lift tops), named for `check_reach`, for arm `a`.
+template <class = void>
 [[nodiscard]] inline std::vector<named_point> command_points(const std::vector<robot_command>& commands,
                                                              arm_id a, double approach = 0.05) {
   std::vector<named_point> out;

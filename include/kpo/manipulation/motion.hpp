@@ -56,6 +56,7 @@ struct hand_path {
 /// a retreat pose `retreat` above the hand.
 /// @throws invalid_command naming the command if the arm's first command is not grasp_rope, or
 ///   a command is malformed (`validate_command`).
+template <class = void>
 [[nodiscard]] inline hand_path hand_poses(const std::vector<robot_command>& commands, arm_id a,
                                           const motion_options& opt = {}) {
   hand_path out;
@@ -114,6 +115,7 @@ struct clearance_report {
   std::size_t action = 0;  ///< where the smallest gap (of either kind) occurs
   std::size_t sample = 0;
   std::string where;       ///< e.g. "main link 6 – helper hand"
+  template <class = void>
   [[nodiscard]] bool ok(double min_gap = 0.0) const noexcept {
     return min_link > min_gap && min_hand > min_gap;
   }
@@ -148,6 +150,7 @@ struct capsule {
 
 /// The smallest distance between the segments p0–p1 and q0–q1 (closest points of two segments,
 /// clamped; exact, degenerate segments included).
+template <class = void>
 [[nodiscard]] inline double segment_distance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
                                              const Eigen::Vector3d& q0, const Eigen::Vector3d& q1) {
   const Eigen::Vector3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
@@ -186,6 +189,7 @@ struct capsule_model {
 };
 
 /// The capsules of a PA10 at joints q: links 1..7, then the hand (index 7).
+template <class = void>
 [[nodiscard]] inline std::array<capsule, 8> arm_capsules(const pa10& arm, const Eigen::VectorXd& q,
                                                          const capsule_model& m = {}) {
   const std::vector<Eigen::Isometry3d> f = arm.chain().frames(q);
@@ -203,6 +207,7 @@ struct capsule_model {
 /// whose bounding spheres are closer than the smallest gap found so far, a segment distance.
 /// With `stop_below`, the check stops at the first sample whose gap is smaller (the report then
 /// holds that gap, an upper bound of the smallest): for searches that only compare.
+template <class = void>
 [[nodiscard]] inline clearance_report check_clearance(const workcell& cell,
                                                       const std::vector<motion_action>& actions,
                                                       Eigen::VectorXd main_q, Eigen::VectorXd helper_q,
@@ -272,6 +277,7 @@ struct capsule_model {
 
 namespace detail {
 // A joint-space straight line from a to b, sampled so that no joint moves more than `step`.
+template <class = void>
 inline joint_trajectory joint_line(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double step) {
   joint_trajectory t;
   const double span = (b - a).cwiseAbs().maxCoeff();
@@ -280,6 +286,7 @@ inline joint_trajectory joint_line(const Eigen::VectorXd& a, const Eigen::Vector
   return t;
 }
 // Samples [from, to] of `t`, re-timed from zero, waypoints dropped.
+template <class = void>
 inline joint_trajectory slice(const joint_trajectory& t, std::size_t from, std::size_t to) {
   joint_trajectory s;
   s.q.assign(t.q.begin() + static_cast<std::ptrdiff_t>(from),
@@ -298,6 +305,7 @@ struct arm_motion {
   joint_trajectory full;
 };
 
+template <class = void>
 inline joint_trajectory full_trajectory(const workcell_arm<pa10>& arm, const Eigen::VectorXd& present,
                                         const joint_trajectory& path, const motion_options& opt) {
   joint_trajectory t = joint_line(present, path.q.front(), opt.path.max_joint_step);
@@ -314,6 +322,7 @@ inline joint_trajectory full_trajectory(const workcell_arm<pa10>& arm, const Eig
 // Cuts both arms' whole trajectories into actions in command order: one trajectory per run of
 // an arm's commands between gripper actions (and between the other arm's moves), so the arm
 // never stops at a via point.
+template <class = void>
 inline std::vector<motion_action> cut_actions(const workcell& cell,
                                               const std::vector<robot_command>& commands,
                                               const std::array<const arm_motion*, 2>& arm,
@@ -371,8 +380,10 @@ inline std::vector<motion_action> cut_actions(const workcell& cell,
   return actions;
 }
 
+template <class = void>
 inline double smallest_gap(const clearance_report& c) noexcept { return std::min(c.min_link, c.min_hand); }
 
+template <class = void>
 inline std::string clearance_failure(const clearance_report& c, double margin) {
   char buf[160];
   std::snprintf(buf, sizeof buf, "the arms come within %.3f m of each other (%s, action %zu, sample %zu), less than the %.3f m margin",
@@ -403,6 +414,7 @@ inline std::string clearance_failure(const clearance_report& c, double margin) {
 /// says why and `failure` names the arm, the command and the pose.
 /// @throws invalid_command for malformed commands (`hand_poses`); invalid_kinematics for
 ///   malformed joints or options.
+template <class = void>
 [[nodiscard]] inline step_motion plan_motion(const workcell& cell, std::vector<robot_command> commands,
                                              const Eigen::VectorXd& main_q,
                                              const Eigen::VectorXd& helper_q,

@@ -61,6 +61,7 @@ struct frame_heights {
   double rope_radius = 0.004;
   double sample_radius = 0.004;
 
+  template <class = void>
   [[nodiscard]] double height_at(const Eigen::Vector2d& xy) const {
     const Eigen::Vector2d px = cam.to_pixel(xy);
     const int w = frame.height.width(), h = frame.height.height();
@@ -94,6 +95,7 @@ struct frame_heights {
 struct centreline_heights {
   std::span<const Eigen::Vector3d> centreline;
 
+  template <class = void>
   [[nodiscard]] double height_at(const Eigen::Vector2d& xy) const {
     if (centreline.empty()) detail::raise<invalid_input>("height source: empty centreline");
     double best = std::numeric_limits<double>::infinity(), z = centreline[0].z();
@@ -141,6 +143,7 @@ concept GraspRule = requires(const R& r, double tail, double segment) {
 /// points, in metres).
 struct thesis_grasp_rule {
   double offset = 0.05;
+  template <class = void>
   [[nodiscard]] double grasp_arc(double tail, double segment) const noexcept {
     return std::min({tail, 0.5 * segment, offset});
   }
@@ -152,6 +155,7 @@ struct thesis_grasp_rule {
 struct minimum_offset_grasp_rule {
   double offset = 0.05;
   double max_fraction = 0.8;
+  template <class = void>
   [[nodiscard]] double grasp_arc(double tail, double segment) const noexcept {
     return std::max(std::min(tail, 0.5 * segment), std::min(offset, max_fraction * segment));
   }
@@ -168,6 +172,7 @@ concept DestinationRule = requires(const R& r, double tail, double g) {
 /// The thesis' formula with the unit mix corrected: d = min(tail − g, offset), never negative.
 struct thesis_destination_rule {
   double offset = 0.05;
+  template <class = void>
   [[nodiscard]] double destination_distance(double tail, double g) const noexcept {
     return std::max(0.0, std::min(tail - g, offset));
   }
@@ -178,6 +183,7 @@ struct thesis_destination_rule {
 /// length puts it, but at least `offset` past the crossing.
 struct minimum_offset_destination_rule {
   double offset = 0.05;
+  template <class = void>
   [[nodiscard]] double destination_distance(double tail, double g) const noexcept {
     return std::max(tail - g, offset);
   }
@@ -212,6 +218,7 @@ struct robot_parameters {
 };
 
 namespace detail {
+template <class = void>
 inline std::string mm(double m) {
   char b[32];
   std::snprintf(b, sizeof b, "%.1f mm", m * 1000);
@@ -300,6 +307,7 @@ template <HeightSource H, GraspRule GR = thesis_grasp_rule, DestinationRule DR =
 /// The Cross move of step `step` (1-based) of `p`.
 /// @throws invalid_command naming the step when it is out of range or not a Cross move (an R1,
 ///   R2 or R3 step, or a step without object-level parameters).
+template <class = void>
 [[nodiscard]] inline const cross_parameters& cross_of_step(const plan& p, int step) {
   if (step < 1 || static_cast<std::size_t>(step) > p.steps.size())
     detail::raise<invalid_command>("plan step " + std::to_string(step) + " is not in 1.." +

@@ -45,6 +45,7 @@ enum class step_status : unsigned char {
 };
 
 /// "ok", "unreachable", "no joint path", "arms too close".
+template <class = void>
 [[nodiscard]] inline const char* to_string(step_status s) noexcept {
   switch (s) {
     case step_status::ok:
@@ -70,6 +71,7 @@ struct step_plan {
   [[nodiscard]] bool ok() const noexcept { return status == step_status::ok; }
   /// Why not, naming the arm, the command and the point, or the links and the gap; empty when
   /// ok().
+  template <class = void>
   [[nodiscard]] std::string failure() const {
     switch (status) {
       case step_status::ok:
@@ -87,6 +89,7 @@ struct step_plan {
 namespace detail {
 
 // The main arm's hand positions along its poses, at most `step` apart.
+template <class = void>
 inline std::vector<Eigen::Vector3d> hand_trace(const hand_path& h, double step) {
   std::vector<Eigen::Vector3d> out;
   for (std::size_t i = 0; i < h.poses.size(); ++i) {

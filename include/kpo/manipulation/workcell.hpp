@@ -26,9 +26,11 @@ namespace kpo {
 enum class arm_id : unsigned char { main, helper };
 
 /// "main" or "helper".
+template <class = void>
 [[nodiscard]] inline std::string to_string(arm_id a) { return a == arm_id::main ? "main" : "helper"; }
 
 /// Parses "main" / "helper". @throws invalid_command naming the text.
+template <class = void>
 [[nodiscard]] inline arm_id arm_from_string(const std::string& s) {
   if (s == "main") return arm_id::main;
   if (s == "helper") return arm_id::helper;
@@ -40,10 +42,12 @@ enum class arm_id : unsigned char { main, helper };
 /// both arms from the table to 0.20 m above it (docs/manipulation.md#the-workcell).
 struct work_area {
   double x_min = 0.36, x_max = 0.84, y_min = -0.34, y_max = 0.34;
+  template <class = void>
   [[nodiscard]] bool contains(const Eigen::Vector2d& p, double tol = 0.0) const noexcept {
     return p.x() >= x_min - tol && p.x() <= x_max + tol && p.y() >= y_min - tol &&
            p.y() <= y_max + tol;
   }
+  template <class = void>
   [[nodiscard]] Eigen::Vector2d centre() const noexcept {
     return {0.5 * (x_min + x_max), 0.5 * (y_min + y_max)};
   }
@@ -70,6 +74,7 @@ struct basic_workcell {
   double rope_length = 0.8;
   double rope_radius = 0.004;
   /// The arm named `a`.
+  template <class = void>
   [[nodiscard]] const workcell_arm<K>& arm(arm_id a) const noexcept {
     return a == arm_id::main ? main : helper;
   }
@@ -81,6 +86,7 @@ using workcell = basic_workcell<pa10>;
 /// A PA10-7C arm standing at `base` with tool `tool`, resting hand-down `rest_height` metres
 /// above `rest_point` (the maximum-margin solution).
 /// @throws invalid_kinematics if the rest pose is out of reach.
+template <class = void>
 [[nodiscard]] inline workcell_arm<pa10> make_pa10_arm(const Eigen::Isometry3d& base,
                                                       const Eigen::Isometry3d& tool,
                                                       const Eigen::Vector2d& rest_point,
@@ -110,6 +116,7 @@ using workcell = basic_workcell<pa10>;
 /// 0.10 m beyond the flange (tool = Tz(0.10)), resting hand-down 0.35 m above the table at
 /// 0.30 m in front of their bases (clear of each other and of the work area's middle); the work
 /// area x ∈ [0.36, 0.84], y ∈ [−0.34, 0.34]; the 0.8 m rope of 8 mm.
+template <class = void>
 [[nodiscard]] inline workcell default_workcell() {
   Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();
   tool.translation() = Eigen::Vector3d(0, 0, 0.10);
@@ -140,6 +147,7 @@ struct reach_report {
 namespace detail {
 // The PA10: some branch has a feasible arm angle there (the home joints' branch first), and the
 // closed form at the middle of its interval confirms it; else the status of the pose.
+template <class = void>
 inline bool reaches(const pa10& k, const Eigen::Isometry3d& pose, const Eigen::VectorXd& home,
                     ik_status& why) {
   const srs_ik& ik = k.analytic();

@@ -31,6 +31,7 @@ struct work_area_reach {
 
 /// Measures `work_area_reach` over `cell.area` with grid spacing `step` [m].
 /// @throws invalid_input for a non-positive step.
+template <class = void>
 [[nodiscard]] inline work_area_reach measure_work_area_reach(
     const workcell& cell, double step = 0.01, std::vector<double> heights = {0.004, 0.11},
     std::vector<double> yaws = {0, std::numbers::pi / 4, std::numbers::pi / 2,
@@ -71,6 +72,7 @@ struct work_area_reach {
 /// each arm's reach annulus for a hand-down pose on the table (wrist centre within
 /// upper arm + forearm of the shoulder, outside the elbow's tightest fold), the work area, and
 /// the grid cells of `reach` that the main (red) or helper (blue) arm misses.
+template <class = void>
 [[nodiscard]] inline std::string workcell_svg(const workcell& cell, const work_area_reach& reach) {
   const double px = 400;  // pixels per metre
   const double x0 = -0.55, y0 = 0.75, w = 2.3, h = 1.5;

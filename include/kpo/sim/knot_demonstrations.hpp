@@ -30,6 +30,7 @@ struct bundled_demonstration {
 
 /// The options of the bundled demonstrations: a 1600 × 1200 pixel top-down camera at 1 mm per
 /// pixel (origin at the table's top-left corner, y up), a rope of radius 4 mm.
+template <class = void>
 [[nodiscard]] inline demonstration_options bundled_demonstration_options() {
   demonstration_options o;
   o.cam = camera(0.001, Eigen::Vector2d(0.0, 0.0), 0.0001);
@@ -49,6 +50,7 @@ struct drawn_step {
 
 // The starting rope of the bundled demonstrations: a 3.3 m rope along the table's border, its
 // start terminal on the left of the upper straight, its end coming back along the bottom.
+template <class = void>
 inline std::vector<Eigen::Vector2d> bundled_start_path() {
   const double pi = std::numbers::pi;
   const auto arc = [&](double len, double deg) { return std::pair{len, deg * pi / 180 / len}; };
@@ -63,6 +65,7 @@ inline std::vector<Eigen::Vector2d> bundled_start_path() {
                       0.002);
 }
 
+template <class = void>
 inline std::vector<Eigen::Vector2d> pts(std::initializer_list<double> xy) {
   std::vector<Eigen::Vector2d> out;
   for (auto it = xy.begin(); it != xy.end(); it += 2) out.emplace_back(*it, *(it + 1));
@@ -71,6 +74,7 @@ inline std::vector<Eigen::Vector2d> pts(std::initializer_list<double> xy) {
 
 // The loop: the end crosses over the rope's upper straight, coming down; its tail is parked
 // along the bottom of the table.
+template <class = void>
 inline drawn_step bundled_loop() {
   return {pts({0.75, -0.55, 0.9,  -0.48, 0.95, -0.3,  0.85, -0.12, 0.62, -0.07,
                0.47, -0.18, 0.45, -0.4,  0.45, -0.7,  0.55, -0.85, 0.8,  -0.95,
@@ -80,11 +84,13 @@ inline drawn_step bundled_loop() {
 
 // The overhand's second and third moves: under the rope into the loop (curled up inside it),
 // then over the loop's right side out of it.
+template <class = void>
 inline drawn_step bundled_into_loop() {
   return {pts({0.45, -0.62, 0.46, -0.78, 0.52, -0.84, 0.58, -0.76, 0.58, -0.55, 0.6, -0.45,
                0.7,  -0.4,  0.82, -0.35, 0.85, -0.25, 0.78, -0.17, 0.66, -0.17, 0.6, -0.24}),
           level::lower};
 }
+template <class = void>
 inline drawn_step bundled_out_of_loop() {
   return {
       pts({0.59, -0.49, 0.65, -0.42, 0.78, -0.38, 0.93, -0.38, 1.05, -0.37, 1.2, -0.4, 1.3, -0.45}),
@@ -93,6 +99,7 @@ inline drawn_step bundled_out_of_loop() {
 
 // Lays the steps in order and checks the result: every step laid, and the last state's
 // over-closure is `knot` by its invariants (`over_closure_knot`).
+template <class = void>
 inline demonstration build_bundled(const std::vector<drawn_step>& steps, const char* name,
                                    const char* knot) {
   demonstration_builder b(bundled_start_path(), bundled_demonstration_options(), 1);
@@ -113,6 +120,7 @@ inline demonstration build_bundled(const std::vector<drawn_step>& steps, const c
 /// The thesis' simple (overhand) knot, tied in three Cross moves of the end terminal (thesis
 /// §5.3, Fig. 5.2): a loop (over the rope), into the loop (under the rope), out of the loop
 /// (over its side). The last state's over-closure is the trefoil 3_1.
+template <class = void>
 [[nodiscard]] inline demonstration overhand_demonstration() {
   return detail::build_bundled(
       {detail::bundled_loop(), detail::bundled_into_loop(), detail::bundled_out_of_loop()},
@@ -122,6 +130,7 @@ inline demonstration build_bundled(const std::vector<drawn_step>& steps, const c
 /// The figure-eight knot in four Cross moves of the end terminal: the loop, under the standing
 /// part around to its far side, over the loop's side into the loop, under the rope out of it.
 /// The last state's over-closure is 4_1.
+template <class = void>
 [[nodiscard]] inline demonstration figure_eight_demonstration() {
   using detail::pts;
   return detail::build_bundled(
@@ -140,6 +149,7 @@ inline demonstration build_bundled(const std::vector<drawn_step>& steps, const c
 /// The overhand knot with its end tucked back under the loop's side: the overhand's three
 /// moves, then the end turns back and passes under the loop's side into it. The rope now holds
 /// four crossings, and its over-closure is the three-twist knot 5_2.
+template <class = void>
 [[nodiscard]] inline demonstration tucked_overhand_demonstration() {
   using detail::pts;
   return detail::build_bundled(
@@ -220,6 +230,7 @@ inline demonstration build_bundled(const std::vector<drawn_step>& steps, const c
 /// All bundled demonstrations with the knots their last states' over-closures are.
 /// @throws invalid_input if a demonstration cannot be built or its last state's over-closure
 /// is not its knot (a bug: they are fixed drawings).
+template <class = void>
 [[nodiscard]] inline std::vector<bundled_demonstration> bundled_demonstrations() {
   return {{"overhand", "3_1", overhand_demonstration()},
           {"figure-eight", "4_1", figure_eight_demonstration()},

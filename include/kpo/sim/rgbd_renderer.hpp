@@ -51,6 +51,7 @@ struct rgbd_render_config {
 };
 
 /// Checks a configuration. @throws invalid_input naming the field.
+template <class = void>
 inline void validate(const rgbd_render_config& c) {
   const auto bad = [](const char* f, const std::string& why) {
     detail::raise<invalid_input>(std::string("rgbd_render_config.") + f + ": " + why);
@@ -353,6 +354,7 @@ class rgbd_renderer {
 /// margin of `margin` metres: a `table_grid` of `meters_per_pixel` cells over it, for rendering
 /// a rope that is entirely in view.
 /// @throws invalid_image if the camera does not see `centre`.
+template <class = void>
 [[nodiscard]] inline table_grid rgbd_work_area(const pinhole_camera& cam,
                                                const Eigen::Vector2d& centre, double aspect,
                                                double max_width, double meters_per_pixel,

@@ -47,6 +47,7 @@ struct background_thresholds {
 namespace detail {
 
 // Largest per-channel difference of two RGB pixels.
+template <class = void>
 [[nodiscard]] inline int colour_distance(const std::uint8_t* a, const std::uint8_t* b) noexcept {
   const int d0 = std::abs(int{a[0]} - int{b[0]});
   const int d1 = std::abs(int{a[1]} - int{b[1]});
@@ -54,6 +55,7 @@ namespace detail {
   return std::max(d0, std::max(d1, d2));
 }
 
+template <class = void>
 [[nodiscard]] inline int auto_threshold(const std::array<std::int64_t, 256>& hist, int floor_add) {
   const int otsu = otsu_threshold(hist);
   const int median = histogram_quantile(hist, 0.5);
@@ -61,6 +63,7 @@ namespace detail {
 }
 
 // Height of the rope above the table/background at pixel x of a row (0: no data).
+template <class = void>
 [[nodiscard]] inline int height_score(const std::uint16_t* h, const std::uint16_t* bg,
                                       int x) noexcept {
   const int v = h[x];
@@ -73,6 +76,7 @@ namespace detail {
 // subsample (every other pixel of every fourth row): Otsu on the colour distances with a noise
 // floor, and Otsu on the heights with a power-of-two binning that spreads [0, 99.9 % quantile]
 // over 256 bins. Then one pass classifies every pixel.
+template <class = void>
 inline image_u8 classify(const frame_view& f, const frame_view* background,
                          const std::uint8_t* table, const background_options& opt,
                          background_thresholds* used) {
@@ -166,6 +170,7 @@ inline image_u8 classify(const frame_view& f, const frame_view* background,
 /// threshold; a height of 0 = no data never counts as higher). Returns a mask 255 = rope, 0 =
 /// table, not yet cleaned (see `clean_mask`). Complexity O(W·H).
 /// @throws invalid_image if either frame is malformed (`validate_frame`) or their sizes differ.
+template <class = void>
 [[nodiscard]] inline image_u8 subtract_background(const frame_view& frame,
                                                   const frame_view& background,
                                                   const background_options& opt = {},
@@ -189,6 +194,7 @@ inline image_u8 classify(const frame_view& f, const frame_view* background,
 /// the height threshold. Assumes the table covers more of the frame than the rope. Returns a
 /// mask 255 = rope, not yet cleaned. Complexity O(W·H).
 /// @throws invalid_image if the frame is malformed (`validate_frame`).
+template <class = void>
 [[nodiscard]] inline image_u8 segment_by_table_model(const frame_view& frame,
                                                      const background_options& opt = {},
                                                      background_thresholds* used = nullptr) {
@@ -249,6 +255,7 @@ struct mask_report {
 /// removes noise blobs, with thresholds scaled by `rope_width` (pixels; see `cleanup_options`).
 /// Complexity O(W·H).
 /// @throws invalid_image if the mask is not single-channel or rope_width is not positive.
+template <class = void>
 inline mask_report clean_mask(const image_view<std::uint8_t>& mask, double rope_width,
                               const cleanup_options& opt = {}) {
   if (mask.channels() != 1)

@@ -49,6 +49,7 @@ class camera {
   /// @throws invalid_image if s or height_scale is not a positive finite number in its range
   /// (`camera_min_meters_per_pixel` …), or the origin is not finite or beyond
   /// `camera_max_origin`.
+  template <class = void>
   camera(double meters_per_pixel, const Eigen::Vector2d& origin, double height_scale)
       : s_(meters_per_pixel), origin_(origin), height_scale_(height_scale) {
     validate();
@@ -56,6 +57,7 @@ class camera {
 
   /// Like the orthographic constructor, then `set_homography(pixel_to_table)`.
   /// @throws invalid_image as both do.
+  template <class = void>
   camera(double meters_per_pixel, const Eigen::Vector2d& origin, double height_scale,
          const Eigen::Matrix3d& pixel_to_table)
       : camera(meters_per_pixel, origin, height_scale) {
@@ -65,6 +67,7 @@ class camera {
   /// A camera defined by a pixel→table homography. The nominal `meters_per_pixel()` and
   /// `origin()` are taken from H at pixel (0, 0), so lengths measured in pixels still convert.
   /// @throws invalid_image if H is not finite or not invertible, or height_scale is bad.
+  template <class = void>
   [[nodiscard]] static camera from_homography(const Eigen::Matrix3d& pixel_to_table,
                                               double height_scale) {
     camera c;
@@ -78,6 +81,7 @@ class camera {
 
   /// Uses `pixel_to_table` for every pixel ↔ table mapping from now on.
   /// @throws invalid_image if H has a non-finite entry or is (numerically) singular.
+  template <class = void>
   void set_homography(const Eigen::Matrix3d& pixel_to_table) {
     if (!pixel_to_table.allFinite())
       detail::raise<invalid_image>("camera: the homography has a non-finite entry");
@@ -90,6 +94,7 @@ class camera {
     h_inv_ = pixel_to_table.inverse();
   }
   /// Back to the orthographic form.
+  template <class = void>
   void clear_homography() noexcept {
     h_.reset();
     h_inv_ = Eigen::Matrix3d::Identity();
@@ -106,6 +111,7 @@ class camera {
 
   /// Table position (metres) of pixel position (u, v) (sub-pixel allowed).
   /// @throws invalid_image if a homography maps the pixel to infinity.
+  template <class = void>
   [[nodiscard]] Eigen::Vector2d to_table(const Eigen::Vector2d& pixel) const {
     if (!h_) return {origin_.x() + s_ * pixel.x(), origin_.y() - s_ * pixel.y()};
     return dehomogenise(*h_ * lift(pixel), "pixel", pixel);
@@ -113,6 +119,7 @@ class camera {
 
   /// Pixel position (u, v) of table position (x, y); the inverse of `to_table`.
   /// @throws invalid_image if a homography maps the table point to infinity.
+  template <class = void>
   [[nodiscard]] Eigen::Vector2d to_pixel(const Eigen::Vector2d& table) const {
     if (!h_) return {(table.x() - origin_.x()) / s_, (origin_.y() - table.y()) / s_};
     return dehomogenise(h_inv_ * lift(table), "table point", table);
@@ -120,6 +127,7 @@ class camera {
 
   /// Local scale at a pixel in metres per pixel: √|det J| of the pixel→table Jacobian J
   /// (= `meters_per_pixel()` for the orthographic form).
+  template <class = void>
   [[nodiscard]] double scale_at(const Eigen::Vector2d& pixel) const {
     if (!h_) return s_;
     const Eigen::Vector3d q = *h_ * lift(pixel);
@@ -133,12 +141,14 @@ class camera {
   }
 
   /// Height in metres of a height-image sample value (0 → 0: table or no data).
+  template <class = void>
   [[nodiscard]] double height_of(std::uint16_t value) const noexcept {
     return static_cast<double>(value) * height_scale_;
   }
 
   /// The height-image value of a height in metres: rounded to the nearest unit and clamped to
   /// 0..65535 (NaN and negative heights give 0).
+  template <class = void>
   [[nodiscard]] std::uint16_t height_value(double metres) const noexcept {
     const double v = metres / height_scale_;
     if (!(v > 0.0)) return 0;
@@ -159,6 +169,7 @@ class camera {
     return os.str();
   }
 
+  template <class = void>
   void validate() const {
     if (!(std::isfinite(s_) && s_ > 0.0))
       detail::raise<invalid_image>(

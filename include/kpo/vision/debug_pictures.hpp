@@ -25,11 +25,13 @@ inline constexpr rgb8 picture_palette[10] = {
     {{31, 119, 180}}, {{255, 127, 14}},  {{44, 160, 44}},  {{214, 39, 40}},  {{148, 103, 189}},
     {{140, 86, 75}},  {{227, 119, 194}}, {{23, 190, 207}}, {{188, 189, 34}}, {{127, 127, 127}}};
 
+template <class = void>
 inline void put(image_u8& img, int x, int y, const rgb8& c) {
   if (!img.contains(x, y)) return;
   for (int k = 0; k < 3; ++k) img(x, y, k) = c[static_cast<std::size_t>(k)];
 }
 
+template <class = void>
 inline void disc(image_u8& img, double cx, double cy, double r, const rgb8& c) {
   for (int y = static_cast<int>(std::floor(cy - r)); y <= static_cast<int>(std::ceil(cy + r)); ++y)
     for (int x = static_cast<int>(std::floor(cx - r)); x <= static_cast<int>(std::ceil(cx + r));
@@ -37,6 +39,7 @@ inline void disc(image_u8& img, double cx, double cy, double r, const rgb8& c) {
       if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= r * r) put(img, x, y, c);
 }
 
+template <class = void>
 inline void ring(image_u8& img, double cx, double cy, double r, const rgb8& c) {
   const int n = std::max(16, static_cast<int>(8 * r));
   for (int i = 0; i < n; ++i) {
@@ -46,6 +49,7 @@ inline void ring(image_u8& img, double cx, double cy, double r, const rgb8& c) {
   }
 }
 
+template <class = void>
 inline void line(image_u8& img, const Eigen::Vector2d& a, const Eigen::Vector2d& b, double r,
                  const rgb8& c) {
   const double len = (b - a).norm();
@@ -60,6 +64,7 @@ inline void line(image_u8& img, const Eigen::Vector2d& a, const Eigen::Vector2d&
 }
 
 // The mask as a dark grey background (or black where there is no rope).
+template <class = void>
 inline image_u8 mask_backdrop(const view_u8& mask, std::uint8_t level) {
   image_u8 img(mask.width(), mask.height(), 3);
   for (int y = 0; y < mask.height(); ++y)
@@ -73,6 +78,7 @@ inline image_u8 mask_backdrop(const view_u8& mask, std::uint8_t level) {
 
 /// Stage 1: the frame's colours dimmed to a third, the rope mask tinted over them.
 /// `rgb` may be empty (then the mask alone, white on black). Sizes must match.
+template <class = void>
 [[nodiscard]] inline image_u8 picture_mask(const view_u8& rgb, const view_u8& mask) {
   image_u8 img(mask.width(), mask.height(), 3);
   const bool colour = !rgb.empty() && rgb.channels() == 3 && rgb.width() == mask.width() &&
@@ -90,6 +96,7 @@ inline image_u8 mask_backdrop(const view_u8& mask, std::uint8_t level) {
 
 /// Stages 2–3: the mask grey, the skeleton white, the points of stage 3 on it — ends green,
 /// junction pixels red (each a small disc so that it shows).
+template <class = void>
 [[nodiscard]] inline image_u8 picture_points(const view_u8& mask, const view_u8& skeleton,
                                              const skeleton_graph& points) {
   image_u8 img = detail::mask_backdrop(mask, 70);
@@ -105,6 +112,7 @@ inline image_u8 mask_backdrop(const view_u8& mask, std::uint8_t level) {
 
 /// Stages 4–7: every segment of a skeleton graph in its own colour over the grey mask; ends as
 /// green discs, junctions as red rings around all the pixels merged into them.
+template <class = void>
 [[nodiscard]] inline image_u8 picture_graph(const view_u8& mask, const skeleton_graph& g) {
   image_u8 img = detail::mask_backdrop(mask, 60);
   for (std::size_t k = 0; k < g.segments.size(); ++k) {
@@ -130,6 +138,7 @@ inline image_u8 mask_backdrop(const view_u8& mask, std::uint8_t level) {
 /// (each crossing's lower strand broken, the upper continuous; without vertical positions every
 /// crossing is drawn as a plain ring); the start terminal a white disc, the end a black one.
 /// `upper` may be empty.
+template <class = void>
 [[nodiscard]] inline image_u8 picture_trace(const view_u8& mask, const traced_rope& rope,
                                             const std::vector<bool>& upper, double stroke = 1.5) {
   image_u8 img = detail::mask_backdrop(mask, 50);

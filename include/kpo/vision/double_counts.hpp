@@ -21,6 +21,7 @@ namespace kpo {
 /// adjacent — or, for segments with no pixel between their points (two adjacent junction
 /// pixels), when they join the same two pixels.
 /// The first copy in order is kept. Complexity O(segments + path pixels).
+template <class = void>
 [[nodiscard]] inline skeleton_graph remove_double_counts(skeleton_graph g) {
   auto key = [](const pixel_pos& p) {
     return (static_cast<std::int64_t>(p.y) << 32) ^ static_cast<std::int64_t>(p.x & 0x7fffffff);

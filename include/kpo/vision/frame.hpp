@@ -25,6 +25,7 @@ struct frame_view {
 /// 1, and they have the same width and height.
 /// @throws invalid_image naming the mismatch (e.g. "frame: RGB image is 640x480 but the height
 /// image is 320x240"). Complexity: O(1).
+template <class = void>
 inline void validate_frame(const frame_view& f) {
   const auto size = [](int w, int h) { return std::to_string(w) + "x" + std::to_string(h); };
   if (f.rgb.empty())

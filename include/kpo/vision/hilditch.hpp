@@ -77,6 +77,7 @@ namespace detail {
 inline constexpr std::array<std::uint8_t, 4096> hilditch_lut = make_hilditch_lut();
 
 /// The 8 bytes at p as one word (unaligned load).
+template <class = void>
 [[nodiscard]] inline std::uint64_t load_word(const std::uint8_t* p) noexcept {
   std::uint64_t v;
   std::memcpy(&v, p, sizeof v);
@@ -84,6 +85,7 @@ inline constexpr std::array<std::uint8_t, 4096> hilditch_lut = make_hilditch_lut
 }
 
 /// dst[x] = (src[x] ≠ 0 ? value : 0) for x < n, eight bytes at a time (value is 1 or 255).
+template <class = void>
 inline void copy_nonzero(const std::uint8_t* src, std::uint8_t* dst, int n,
                          std::uint8_t value) noexcept {
   constexpr std::uint64_t low7 = 0x7F7F7F7F7F7F7F7FULL;
@@ -98,6 +100,7 @@ inline void copy_nonzero(const std::uint8_t* src, std::uint8_t* dst, int n,
   for (; x < n; ++x) dst[x] = src[x] != 0 ? value : 0;
 }
 
+template <class = void>
 inline void check_same_shape(const view_u8& mask, const image_view<std::uint8_t>& out,
                              const char* what) {
   if (mask.channels() != 1)
@@ -139,6 +142,7 @@ struct hilditch_workspace {
 /// is identical to `hilditch_thin_reference`. `skeleton` may alias `mask`.
 /// Complexity: O(W·H + Σ_passes |border|).
 /// @throws invalid_image if `mask` is not single-channel or `skeleton` has another shape.
+template <class = void>
 inline void hilditch_thin(const view_u8& mask, const image_view<std::uint8_t>& skeleton,
                           hilditch_workspace& ws) {
   detail::check_same_shape(mask, skeleton, "hilditch_thin");
@@ -243,6 +247,7 @@ inline void hilditch_thin(const view_u8& mask, const image_view<std::uint8_t>& s
 
 /// Convenience overload: thins `mask` into a new image (255 skeleton / 0).
 /// @throws invalid_image if `mask` is not single-channel.
+template <class = void>
 [[nodiscard]] inline image_u8 hilditch_thin(const view_u8& mask) {
   image_u8 out(mask.width(), mask.height());
   hilditch_workspace ws;
@@ -254,6 +259,7 @@ inline void hilditch_thin(const view_u8& mask, const image_view<std::uint8_t>& s
 /// the whole image, pixels hold 1 / 0 / −1 (−1 = deleted in this pass), and the six conditions
 /// are evaluated literally, condition 6 over all eight neighbours. O(W·H) per pass.
 /// @throws invalid_image if `mask` is not single-channel.
+template <class = void>
 [[nodiscard]] inline image_u8 hilditch_thin_reference(const view_u8& mask) {
   if (mask.channels() != 1)
     detail::raise<invalid_image>("hilditch_thin_reference: mask has " +

@@ -26,6 +26,7 @@ inline constexpr int max_image_side = 1 << 20;
 namespace detail {
 /// Throws invalid_image (naming `what`) if a width × height image would break the limits
 /// `max_image_side` and `max_image_pixels`; checked before allocating.
+template <class = void>
 inline void check_image_shape(std::int64_t width, std::int64_t height, const std::string& what) {
   if (width > max_image_side || height > max_image_side || width * height > max_image_pixels)
     raise<invalid_image>(what + ": " + std::to_string(width) + "x" + std::to_string(height) +
@@ -89,16 +90,19 @@ class image_view {
   [[nodiscard]] T* data() const noexcept { return data_; }
   [[nodiscard]] bool empty() const noexcept { return width_ == 0 || height_ == 0; }
   /// True if (x, y) is a pixel of the image.
+  template <class = void>
   [[nodiscard]] bool contains(int x, int y) const noexcept {
     return x >= 0 && y >= 0 && x < width_ && y < height_;
   }
 
   /// Sample `c` of pixel (x, y). Precondition: `contains(x, y)`, 0 ≤ c < channels.
+  template <class = void>
   [[nodiscard]] T& operator()(int x, int y, int c = 0) const noexcept {
     KPO_ASSERT(contains(x, y) && c >= 0 && c < channels_, "pixel out of range");
     return data_[std::ptrdiff_t{y} * stride_ + std::ptrdiff_t{x} * channels_ + c];
   }
   /// Pointer to the first sample of row y. Precondition: 0 ≤ y < height.
+  template <class = void>
   [[nodiscard]] T* row(int y) const noexcept {
     KPO_ASSERT(y >= 0 && y < height_, "row out of range");
     return data_ + std::ptrdiff_t{y} * stride_;
@@ -148,6 +152,7 @@ class image {
   [[nodiscard]] int height() const noexcept { return height_; }
   [[nodiscard]] int channels() const noexcept { return channels_; }
   [[nodiscard]] bool empty() const noexcept { return width_ == 0 || height_ == 0; }
+  template <class = void>
   [[nodiscard]] bool contains(int x, int y) const noexcept {
     return x >= 0 && y >= 0 && x < width_ && y < height_;
   }
@@ -155,15 +160,18 @@ class image {
   [[nodiscard]] const T* data() const noexcept { return data_.data(); }
 
   [[nodiscard]] T& operator()(int x, int y, int c = 0) noexcept { return view()(x, y, c); }
+  template <class = void>
   [[nodiscard]] const T& operator()(int x, int y, int c = 0) const noexcept {
     return view()(x, y, c);
   }
 
   /// A writable view of the whole image.
+  template <class = void>
   [[nodiscard]] image_view<T> view() noexcept {
     return {data_.data(), width_, height_, channels_};
   }
   /// A read-only view of the whole image.
+  template <class = void>
   [[nodiscard]] image_view<const T> view() const noexcept {
     return {data_.data(), width_, height_, channels_};
   }

@@ -26,6 +26,7 @@ namespace detail {
 struct union_find {
   std::vector<int> parent;
   explicit union_find(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  template <class = void>
   int find(int a) {
     while (parent[static_cast<std::size_t>(a)] != a) {
       const auto ua = static_cast<std::size_t>(a);
@@ -34,6 +35,7 @@ struct union_find {
     }
     return a;
   }
+  template <class = void>
   void unite(int a, int b) {
     a = find(a);
     b = find(b);
@@ -44,6 +46,7 @@ struct union_find {
 // One point per union-find class: the pixels of its members and of the `removed` segments
 // inside it; kept segments renumbered, segments between two pixels of one class with no pixel
 // between them dropped.
+template <class = void>
 inline skeleton_graph collapse(const skeleton_graph& g, union_find& uf,
                                const std::vector<char>& removed) {
   skeleton_graph out;
@@ -114,6 +117,7 @@ inline skeleton_graph collapse(const skeleton_graph& g, union_find& uf,
 /// Expects single segments (after stage 6). Complexity O(J log J + bridges · segments) for J
 /// junction pixels.
 /// @throws invalid_image if `max_bridge` is negative or not finite.
+template <class = void>
 [[nodiscard]] inline skeleton_graph merge_points(skeleton_graph g, double max_bridge) {
   if (!(max_bridge >= 0) || !std::isfinite(max_bridge))
     detail::raise<invalid_image>("merge_points: the bridge length must be a finite number >= 0");
@@ -192,6 +196,7 @@ inline skeleton_graph collapse(const skeleton_graph& g, union_find& uf,
 namespace detail {
 
 // The pixels of segment `k` leaving point `at_from ? from : to`, in order away from it.
+template <class = void>
 inline std::vector<Eigen::Vector2d> branch_pixels(const skeleton_graph& g, std::size_t k,
                                                   bool at_from) {
   const skeleton_segment& s = g.segments[k];
@@ -213,6 +218,7 @@ inline std::vector<Eigen::Vector2d> branch_pixels(const skeleton_graph& g, std::
 // The unit direction of a branch (its pixels in order away from its junction): from its first
 // pixel to the mean of its pixels between arc lengths `near` and `far` along it (all of them
 // if it is shorter).
+template <class = void>
 inline Eigen::Vector2d branch_heading(const std::vector<Eigen::Vector2d>& px, double near,
                                       double far) {
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
@@ -253,6 +259,7 @@ inline Eigen::Vector2d branch_heading(const std::vector<Eigen::Vector2d>& px, do
 /// `pipeline_options::shallow_merge_distance`), `dist` the mask's distance map.
 /// Complexity O(segments + bridge pixels).
 /// @throws invalid_image if `w` or `max_bridge` is not a positive finite number.
+template <class = void>
 [[nodiscard]] inline skeleton_graph merge_shallow_crossings(skeleton_graph g,
                                                             const distance_map& dist, double w,
                                                             double max_bridge) {

@@ -27,6 +27,7 @@ constexpr int cv_depth_of() {
                 "kpo images have 8-bit or 16-bit unsigned samples");
   return std::is_same_v<V, std::uint8_t> ? CV_8U : CV_16U;
 }
+template <class = void>
 inline const char* cv_depth_name(int depth) {
   switch (depth) {
     case CV_8U:
@@ -95,6 +96,7 @@ template <class T>
 /// A frame over two matrices: an 8-bit 3-channel RGB image (R, G, B order — convert BGR first)
 /// and a 16-bit 1-channel height image, sharing their buffers.
 /// @throws invalid_image as `as_image_view` and `validate_frame` (size or channel mismatch).
+template <class = void>
 [[nodiscard]] inline frame_view as_frame_view(const cv::Mat& rgb, const cv::Mat& height) {
   frame_view f{as_image_view<const std::uint8_t>(rgb), as_image_view<const std::uint16_t>(height)};
   validate_frame(f);
@@ -104,6 +106,7 @@ template <class T>
 /// A copy of an 8-bit BGR or BGRA matrix (OpenCV's usual order) as an RGB image (alpha
 /// dropped).
 /// @throws invalid_image unless the matrix is 8-bit with 3 or 4 channels.
+template <class = void>
 [[nodiscard]] inline image_u8 rgb_image_from_bgr(const cv::Mat& bgr) {
   const view_u8 v = as_image_view<const std::uint8_t>(bgr);
   if (v.channels() != 3 && v.channels() != 4)

@@ -102,11 +102,13 @@ class pinhole_camera {
   [[nodiscard]] depth_format format() const noexcept { return format_; }
   /// Metres per unit of a 16-bit depth image (1 for float32).
   [[nodiscard]] double depth_scale() const noexcept { return depth_scale_; }
+  template <class = void>
   [[nodiscard]] bool distorted() const noexcept {
     return k_.k1 != 0 || k_.k2 != 0 || k_.p1 != 0 || k_.p2 != 0 || k_.k3 != 0;
   }
 
   /// Distorted normalised coordinates of undistorted (x, y).
+  template <class = void>
   [[nodiscard]] Eigen::Vector2d distort(const Eigen::Vector2d& n) const noexcept {
     const double x = n.x(), y = n.y(), r2 = x * x + y * y;
     const double k = 1 + r2 * (k_.k1 + r2 * (k_.k2 + r2 * k_.k3));
@@ -115,6 +117,7 @@ class pinhole_camera {
   }
 
   /// Pixel of a point in the camera frame (Z > 0).
+  template <class = void>
   [[nodiscard]] Eigen::Vector2d project(const Eigen::Vector3d& p_camera) const noexcept {
     const Eigen::Vector2d d = distort({p_camera.x() / p_camera.z(), p_camera.y() / p_camera.z()});
     return {k_.fx * d.x() + k_.cx, k_.fy * d.y() + k_.cy};
@@ -123,6 +126,7 @@ class pinhole_camera {
   /// Undistorted normalised coordinates (x, y) of pixel (u, v): the ray (x, y, 1) in the
   /// camera frame. Newton's method on the distortion; exact to 1e-12 inside the image.
   /// @throws invalid_image if the iteration does not converge (a distortion that folds over).
+  template <class = void>
   [[nodiscard]] Eigen::Vector2d undistort(const Eigen::Vector2d& pixel) const {
     const Eigen::Vector2d d((pixel.x() - k_.cx) / k_.fx, (pixel.y() - k_.cy) / k_.fy);
     if (!distorted()) return d;
@@ -149,12 +153,14 @@ class pinhole_camera {
   }
 
   /// The point in the camera frame seen at pixel (u, v) with depth `z` (metres along the axis).
+  template <class = void>
   [[nodiscard]] Eigen::Vector3d back_project(const Eigen::Vector2d& pixel, double z) const {
     const Eigen::Vector2d n = undistort(pixel);
     return {n.x() * z, n.y() * z, z};
   }
 
   /// Depth in metres of a 16-bit sample (0 → 0: no data).
+  template <class = void>
   [[nodiscard]] double depth_of(std::uint16_t v) const noexcept {
     return static_cast<double>(v) * depth_scale_;
   }
@@ -176,6 +182,7 @@ class pinhole_camera {
     detail::raise<invalid_image>("pinhole camera: " + what);
   }
 
+  template <class = void>
   void validate() const {
     const auto& k = k_;
     if (k.width < 2 || k.height < 2 || k.width > max_image_side || k.height > max_image_side ||
@@ -281,11 +288,13 @@ struct pinhole_ray_map {
         corner[i + 1] = static_cast<float>(n.y());
       }
   }
+  template <class = void>
   [[nodiscard]] Eigen::Vector2d at(int u, int v) const noexcept {
     const std::size_t i = 2 * (static_cast<std::size_t>(v) * static_cast<std::size_t>(width) +
                                static_cast<std::size_t>(u));
     return {centre[i], centre[i + 1]};
   }
+  template <class = void>
   [[nodiscard]] Eigen::Vector2d corner_at(int u, int v) const noexcept {
     const std::size_t i =
         2 * (static_cast<std::size_t>(v) * static_cast<std::size_t>(width + 1) +

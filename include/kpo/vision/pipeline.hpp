@@ -119,11 +119,13 @@ struct stages_collector : pipeline_visitor {
   explicit stages_collector(pipeline_stages& s) : stages(s) {}
   void on_thresholds(const background_thresholds& t) { stages.thresholds = t; }
   void on_mask(const image_u8& m) { stages.mask = m; }
+  template <class = void>
   void on_cleanup(const image_u8& m, const mask_report& r, double width_estimate) {
     stages.mask = m;
     stages.cleanup = r;
     stages.width_estimate = width_estimate;
   }
+  template <class = void>
   void on_skeleton(const image_u8& s, double rope_width) {
     stages.skeleton = s;
     stages.rope_width = rope_width;
@@ -202,6 +204,7 @@ traced_rope trace_rope_mask(image_u8& mask, const pipeline_options& opt,
   return rope;
 }
 
+template <class = void>
 inline image_u8 stage_one(const frame_view& frame, const pipeline_options& opt,
                           background_thresholds* used) {
   if (opt.mask) {
@@ -269,6 +272,7 @@ template <PipelineVisitor V>
 }
 
 /// `extract_kdata` with no visitor.
+template <class = void>
 [[nodiscard]] inline kdata extract_kdata(const frame_view& frame, const camera& cam,
                                          const pipeline_options& opt, pipeline_workspace& ws) {
   pipeline_visitor none;
@@ -276,6 +280,7 @@ template <PipelineVisitor V>
 }
 
 /// `extract_kdata` with a fresh workspace.
+template <class = void>
 [[nodiscard]] inline kdata extract_kdata(const frame_view& frame, const camera& cam,
                                          const pipeline_options& opt = {}) {
   pipeline_workspace ws;
@@ -286,6 +291,7 @@ template <PipelineVisitor V>
 /// slower; for debugging). Each stage's result is stored as soon as it exists, so when a stage
 /// throws, `stages` still holds everything before it (the pictures of `kpo kdata --debug`).
 /// @throws invalid_image as `extract_kdata`.
+template <class = void>
 inline void extract_kdata_stages(const frame_view& frame, const camera& cam,
                                  const pipeline_options& opt, pipeline_stages& stages) {
   pipeline_workspace ws;
@@ -296,6 +302,7 @@ inline void extract_kdata_stages(const frame_view& frame, const camera& cam,
 
 /// `extract_kdata`, returning every intermediate stage.
 /// @throws invalid_image as `extract_kdata`.
+template <class = void>
 [[nodiscard]] inline pipeline_stages extract_kdata_stages(const frame_view& frame,
                                                           const camera& cam,
                                                           const pipeline_options& opt = {}) {
@@ -309,6 +316,7 @@ inline void extract_kdata_stages(const frame_view& frame, const camera& cam,
 /// height image. `start_pixel`: the start terminal is the end nearest it (default (0, 0)).
 /// Fills `rope` and everything before it in the result; `upper`, `heights`, `result` stay empty.
 /// @throws invalid_image as `extract_kdata` (except for height data).
+template <class = void>
 [[nodiscard]] inline pipeline_stages trace_mask(
     const view_u8& mask, const pipeline_options& opt = {},
     std::optional<Eigen::Vector2d> start_pixel = std::nullopt) {

@@ -55,10 +55,12 @@ struct table_plane {
   Eigen::Isometry3d nominal_to_fitted = Eigen::Isometry3d::Identity();
 
   /// Signed distance of a nominal-frame point above the plane (m).
+  template <class = void>
   [[nodiscard]] double height_of(const Eigen::Vector3d& p) const noexcept {
     return normal.dot(p) - offset;
   }
   /// The inlier band at depth z (m).
+  template <class = void>
   [[nodiscard]] double band(double z, const plane_fit_options& o) const noexcept {
     return std::max(o.min_threshold, o.inlier_sigmas * noise_a * z * z);
   }
@@ -66,6 +68,7 @@ struct table_plane {
 
 namespace detail {
 
+template <class = void>
 inline std::string plane_number(double v, int precision = 4) {
   std::ostringstream os;
   os.precision(precision);
@@ -74,6 +77,7 @@ inline std::string plane_number(double v, int precision = 4) {
 }
 
 // Total least squares plane through points[i] for i in `idx`: normal (z > 0) and offset.
+template <class = void>
 inline bool tls_plane(const std::vector<Eigen::Vector3d>& pts, const std::vector<std::size_t>& idx,
                       Eigen::Vector3d& n, double& offset) {
   if (idx.size() < 3) return false;
@@ -92,6 +96,7 @@ inline bool tls_plane(const std::vector<Eigen::Vector3d>& pts, const std::vector
   return n.allFinite();
 }
 
+template <class = void>
 inline double median_of(std::vector<double>& v) {
   if (v.empty()) return 0;
   const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
@@ -118,6 +123,7 @@ inline double median_of(std::vector<double>& v) {
 /// best plane holds less than `min_inlier_fraction` of them, or it is tilted more than
 /// `max_tilt` or shifted more than `max_offset` from the nominal table (z = 0).
 /// Complexity: O(hypotheses · max_points + points).
+template <class = void>
 [[nodiscard]] inline table_plane fit_table_plane(const std::vector<Eigen::Vector3d>& points,
                                                  const std::vector<double>& depths,
                                                  const plane_fit_options& o = {}) {

@@ -17,6 +17,7 @@ namespace kpo {
 /// its eight neighbours. Counting transitions rather than neighbours means that a pixel on a
 /// diagonal staircase (three neighbours, two of them touching) has 2 branches, not 3.
 /// Precondition: (x, y) lies in the image. Complexity O(1).
+template <class = void>
 [[nodiscard]] inline int skeleton_branches(const view_u8& skeleton, int x, int y) noexcept {
   return detail::ring_transitions(detail::ring_code(skeleton, x, y));
 }
@@ -29,6 +30,7 @@ namespace kpo {
 /// Points are listed in raster order; the graph has no segments yet.
 /// Complexity O(W·H).
 /// @throws invalid_image if the skeleton is not single-channel.
+template <class = void>
 [[nodiscard]] inline skeleton_graph extract_points(const view_u8& skeleton) {
   if (skeleton.channels() != 1)
     detail::raise<invalid_image>("extract_points: the skeleton has " +

@@ -83,6 +83,7 @@ struct traced_rope {
 
 namespace detail {
 
+template <class = void>
 inline std::string pixel_text(double x, double y) {
   return "(" + std::to_string(static_cast<long>(std::lround(x))) + ", " +
          std::to_string(static_cast<long>(std::lround(y))) + ")";
@@ -95,6 +96,7 @@ struct port {
 };
 
 // Pixels of a segment leaving its point through port `p`, then the far point's centre.
+template <class = void>
 inline std::vector<Eigen::Vector2d> outward(const skeleton_graph& g, const port& p) {
   const skeleton_segment& s = g.segments[static_cast<std::size_t>(p.segment)];
   std::vector<Eigen::Vector2d> out;
@@ -111,6 +113,7 @@ inline std::vector<Eigen::Vector2d> outward(const skeleton_graph& g, const port&
 
 // The first stretch of a branch leaving centre c: its pixels, in order, up to the first one
 // farther than `far` from c (a loop comes back near c; its other end is another branch).
+template <class = void>
 inline std::vector<Eigen::Vector2d> first_stretch(const std::vector<Eigen::Vector2d>& px,
                                                   const Eigen::Vector2d& c, double far) {
   std::vector<Eigen::Vector2d> out;
@@ -124,6 +127,7 @@ inline std::vector<Eigen::Vector2d> first_stretch(const std::vector<Eigen::Vecto
 
 // Mean of a branch's first-stretch pixels at least `near` from c (falling back to those at
 // least half a pixel away, then to the last one).
+template <class = void>
 inline Eigen::Vector2d stretch_mean(const std::vector<Eigen::Vector2d>& px,
                                     const Eigen::Vector2d& c, double near, double far) {
   const std::vector<Eigen::Vector2d> st = first_stretch(px, c, far);
@@ -141,6 +145,7 @@ inline Eigen::Vector2d stretch_mean(const std::vector<Eigen::Vector2d>& px,
 }
 
 // Unit direction in which a branch leaves centre c: towards `stretch_mean`.
+template <class = void>
 inline Eigen::Vector2d branch_direction(const std::vector<Eigen::Vector2d>& px,
                                         const Eigen::Vector2d& c, double near, double far) {
   const Eigen::Vector2d d = stretch_mean(px, c, near, far) - c;
@@ -150,6 +155,7 @@ inline Eigen::Vector2d branch_direction(const std::vector<Eigen::Vector2d>& px,
 
 // Branches leaving the junctions within `radius` of junction `j` (counting a segment between
 // two of them as internal): 6 there means three strands cross at one place.
+template <class = void>
 inline int branches_near(const skeleton_graph& g, const std::vector<int>& deg, std::size_t j,
                          double radius) {
   std::vector<char> in(g.points.size(), 0);
@@ -167,6 +173,7 @@ inline int branches_near(const skeleton_graph& g, const std::vector<int>& deg, s
 
 
 // The error of a junction with six branches around it, or none.
+template <class = void>
 [[noreturn]] inline void raise_three_strands(const Eigen::Vector2d& at, const char* why) {
   detail::raise<invalid_image>("a crossing of three strands at pixel " +
                                pixel_text(at.x(), at.y()) + " (" + why + ")");
@@ -176,6 +183,7 @@ inline int branches_near(const skeleton_graph& g, const std::vector<int>& deg, s
 /// of two strands (four branches), exactly two ends. Returns the two ends (points of `g`, in
 /// graph order). `deg` = `g.degrees()`, `w` the rope width.
 /// @throws invalid_image as `reorder` (loops, ends, junctions that are not crossings).
+template <class = void>
 inline std::array<int, 2> rope_ends(const skeleton_graph& g, const std::vector<int>& deg,
                                     double w, const reorder_options& opt) {
   if (!g.loops.empty())
@@ -217,6 +225,7 @@ inline std::array<int, 2> rope_ends(const skeleton_graph& g, const std::vector<i
 }
 
 /// The segment ends at every point of `g` (`result[i]`: those at point i, in segment order).
+template <class = void>
 inline std::vector<std::vector<port>> point_ports(const skeleton_graph& g) {
   std::vector<std::vector<port>> ports(g.points.size());
   for (std::size_t k = 0; k < g.segments.size(); ++k) {
@@ -237,6 +246,7 @@ struct crossing_pairing {
 
 /// The pairing of four outward branch directions whose pairs are most nearly opposite (the
 /// smallest sum of dot products): `result[b]` is the branch paired with branch b.
+template <class = void>
 [[nodiscard]] inline std::array<int, 4> pair_branches(const std::array<Eigen::Vector2d, 4>& dir) {
   static constexpr std::array<std::array<int, 4>, 3> pairings = {
       {{{1, 0, 3, 2}}, {{2, 3, 0, 1}}, {{3, 2, 1, 0}}}};
@@ -256,6 +266,7 @@ struct crossing_pairing {
 
 /// The point of a branch (pixels away from its point) at arc length `reach` along it, or its
 /// last pixel if it is shorter.
+template <class = void>
 [[nodiscard]] inline Eigen::Vector2d point_at_arc(const std::vector<Eigen::Vector2d>& px,
                                                   double reach) {
   double s = 0;
@@ -272,6 +283,7 @@ struct crossing_pairing {
 /// Σ over the pairs (i, j) of (1 + d_i·d_j) + (1 + d_i·ĉ) + (1 − d_j·ĉ), ĉ the unit chord from
 /// i's point to j's; the smallest wins. At a 10° crossing the wrong pairings are off by 5–10°
 /// in each term, over a chord of more than 10 rope widths.
+template <class = void>
 [[nodiscard]] inline std::array<int, 4> pair_long_branches(
     const std::array<std::vector<Eigen::Vector2d>, 4>& px,
     const std::array<Eigen::Vector2d, 4>& dir, double reach) {
@@ -302,6 +314,7 @@ struct crossing_pairing {
 /// through the mean of its two branches' stretch means, along its through-direction) when the
 /// strands are not too shallow (|sin| > 0.2) and it lies within `w` of the junction's centre
 /// `c`; else `c`. Also returns |sin| of the angle between the strands.
+template <class = void>
 inline std::pair<Eigen::Vector2d, double> strand_centre(
     const std::array<std::vector<Eigen::Vector2d>, 4>& px, const crossing_pairing& cp,
     const Eigen::Vector2d& c, double w, const reorder_options& opt) {
@@ -330,6 +343,7 @@ inline std::pair<Eigen::Vector2d, double> strand_centre(
 /// (`strand_centre`). `crossing` is left for the caller.
 /// @throws invalid_image naming the pixel when a strand turns too much (or six branches meet
 /// around the junction: three strands).
+template <class = void>
 inline crossing_pairing pair_crossing(const skeleton_graph& g, const std::vector<int>& deg,
                                       std::size_t i, const std::vector<port>& ports, double w,
                                       const reorder_options& opt) {
@@ -380,6 +394,7 @@ inline crossing_pairing pair_crossing(const skeleton_graph& g, const std::vector
 /// shorter than `three_strands`·w (a tiny triangle, whose way round is not in the picture).
 /// O(Σ degree²) over the short segments.
 /// @throws invalid_image naming the place's pixel.
+template <class = void>
 inline void reject_three_strands(const skeleton_graph& g, double w, const reorder_options& opt) {
   const auto centre = [&](int p) { return g.points[static_cast<std::size_t>(p)].centre; };
   const auto is_junction = [&](int p) {
@@ -419,6 +434,7 @@ inline void reject_three_strands(const skeleton_graph& g, double w, const reorde
 
 /// Phase 4 of stage 8: of the two rope ends, the start terminal is the one nearest `target`
 /// (pixel coordinates; the first end on a tie). Returns {start, end}.
+template <class = void>
 [[nodiscard]] inline std::array<int, 2> start_and_end(const skeleton_graph& g,
                                                       const std::array<int, 2>& ends,
                                                       const Eigen::Vector2d& target) {
@@ -431,6 +447,7 @@ inline void reject_three_strands(const skeleton_graph& g, double w, const reorde
 /// Appends chain point `q`, first filling a gap wider than 1.5 px with points 1 px apart (the
 /// chain jumps where it joins a crossing's centre or a tip), so that chain points measure
 /// length.
+template <class = void>
 inline void append_chain_point(std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& q) {
   if (!poly.empty()) {
     const Eigen::Vector2d p0 = poly.back();
@@ -456,6 +473,7 @@ struct passage_tangents {
 /// (`rope.crossings` holds one entry per paired junction); returns the through-directions.
 /// @throws invalid_image naming the pixel if the walk closes on itself or leaves a segment
 /// unwalked (a closed strand that crosses the rope).
+template <class = void>
 inline passage_tangents walk_rope(const skeleton_graph& g,
                                   const std::vector<std::vector<port>>& ports,
                                   const std::vector<crossing_pairing>& pairing, int start_point,
@@ -526,12 +544,14 @@ inline passage_tangents walk_rope(const skeleton_graph& g,
 
 /// Half-width (in chain points) of the chords that give the tangents: `tangent_window`·w,
 /// at least 2.
+template <class = void>
 [[nodiscard]] inline int tangent_half_window(double w, const reorder_options& opt) {
   return std::max(2, static_cast<int>(std::lround(opt.tangent_window * w)));
 }
 
 /// Unit tangent at chain point `i`: the chord from point i − h to point i + h (clamped to the
 /// chain); (1, 0) when the chord is degenerate.
+template <class = void>
 [[nodiscard]] inline Eigen::Vector2d chord_tangent(const std::vector<Eigen::Vector2d>& poly,
                                                    std::size_t i, int h) {
   const std::size_t hh = static_cast<std::size_t>(h);
@@ -543,6 +563,7 @@ inline passage_tangents walk_rope(const skeleton_graph& g,
 }
 
 /// `chord_tangent` at every chain point.
+template <class = void>
 [[nodiscard]] inline std::vector<Eigen::Vector2d> chord_tangents(
     const std::vector<Eigen::Vector2d>& poly, int h) {
   std::vector<Eigen::Vector2d> t(poly.size());
@@ -552,6 +573,7 @@ inline passage_tangents walk_rope(const skeleton_graph& g,
 
 /// The tip of the mask from `from` along unit `dir`: the farthest point, in steps of half a
 /// pixel up to `max_len`, before the first step off the mask.
+template <class = void>
 [[nodiscard]] inline Eigen::Vector2d mask_tip(const view_u8& mask, const Eigen::Vector2d& from,
                                               const Eigen::Vector2d& dir, double max_len) {
   Eigen::Vector2d tip = from;
@@ -569,6 +591,7 @@ inline passage_tangents walk_rope(const skeleton_graph& g,
 /// moved along the rope (its chord tangent, half-window `h`) to the mask's tip, at most
 /// `tip_extension`·w, with chain points 1 px apart in between. Shifts `rope.point_index` and
 /// `through.at` by what is put in front.
+template <class = void>
 inline void extend_terminals(traced_rope& rope, passage_tangents& through, const view_u8& mask,
                              double w, int h, const reorder_options& opt) {
   std::vector<Eigen::Vector2d>& poly = rope.polyline;
@@ -598,6 +621,7 @@ inline void extend_terminals(traced_rope& rope, passage_tangents& through, const
 /// the curve it follows) by a centred moving average over ± `k` chain points, narrowed near the
 /// `fixed` chain points (sorted: the K-data points, tips and crossing centres), which stay
 /// where they are. Nothing happens for k < 1 or fewer than 3 points.
+template <class = void>
 inline void smooth_chain(std::vector<Eigen::Vector2d>& poly, const std::vector<std::size_t>& fixed,
                          int k) {
   if (k < 1 || poly.size() <= 2) return;
@@ -641,6 +665,7 @@ inline void smooth_chain(std::vector<Eigen::Vector2d>& poly, const std::vector<s
 /// than `min_crossing_gap`·w, or three joined pairwise closer than `three_strands`·w), or
 /// strands that the trace from the start never reaches (a second, closed rope through the
 /// crossings).
+template <class = void>
 [[nodiscard]] inline traced_rope reorder(const skeleton_graph& g, const view_u8& mask,
                                          double rope_width, const reorder_options& opt = {},
                                          std::optional<Eigen::Vector2d> start = std::nullopt) {

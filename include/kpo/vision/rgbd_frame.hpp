@@ -38,6 +38,7 @@ struct rgbd_view {
 /// Checks an RGB-D frame against its camera.
 /// @throws invalid_image naming the mismatch: sizes ("depth image is 320x240 but the camera is
 /// 640x480"), channels, or a depth image of the other type than the camera file declares.
+template <class = void>
 inline void validate_rgbd(const rgbd_view& f, const pinhole_camera& cam) {
   const auto size = [](int w, int h) { return std::to_string(w) + "x" + std::to_string(h); };
   const std::string cs = size(cam.width(), cam.height());
@@ -82,6 +83,7 @@ struct table_grid {
 };
 
 /// Checks a grid. @throws invalid_image naming the bad size.
+template <class = void>
 inline void validate(const table_grid& g) {
   if (g.width < 16 || g.height < 16)
     detail::raise<invalid_image>("table grid: " + std::to_string(g.width) + "x" +
@@ -94,6 +96,7 @@ inline void validate(const table_grid& g) {
 /// camera's height), `meters_per_pixel` metres a cell (0: half the footprint of the centre
 /// pixel), coarsened if needed to stay within `max_cells`. Heights in 0.1 mm units.
 /// @throws invalid_image if no border ray meets the table.
+template <class = void>
 [[nodiscard]] inline table_grid default_table_grid(const pinhole_camera& cam,
                                                    double meters_per_pixel = 0,
                                                    std::int64_t max_cells = 4'000'000) {
@@ -195,6 +198,7 @@ struct rgbd_workspace {
 };
 
 namespace detail {
+template <class = void>
 inline float depth_metres(const rgbd_view& f, const pinhole_camera& cam, int u, int v) {
   double z = 0;
   if (cam.format() == depth_format::uint16)
@@ -364,6 +368,7 @@ void fill_no_data(rgbd_result& res, const pinhole_camera& cam,
 /// @throws invalid_image for a frame that does not fit its camera (`validate_rgbd`), a bad grid,
 /// or a frame without a table (`fit_table_plane`'s "no table: …").
 /// Complexity: O(pixels · footprint cells + grid cells).
+template <class = void>
 [[nodiscard]] inline rgbd_result rgbd_to_frame(const rgbd_view& f, const pinhole_camera& cam,
                                                const table_grid& grid, const rgbd_options& o,
                                                rgbd_workspace& ws) {
@@ -585,6 +590,7 @@ void fill_no_data(rgbd_result& res, const pinhole_camera& cam,
 }
 
 /// `rgbd_to_frame` with a fresh workspace.
+template <class = void>
 [[nodiscard]] inline rgbd_result rgbd_to_frame(const rgbd_view& f, const pinhole_camera& cam,
                                                const table_grid& grid,
                                                const rgbd_options& o = {}) {
@@ -597,6 +603,7 @@ void fill_no_data(rgbd_result& res, const pinhole_camera& cam,
 /// metres of it — the top surface there (at a crossing, the upper strand's top; the lower
 /// strand's centre is about a rope diameter below it). nullopt where no cell has data.
 /// Complexity: O(points · radius²).
+template <class = void>
 [[nodiscard]] inline std::vector<std::optional<Eigen::Vector3d>> kdata_points_3d(
     const kdata& k, const frame_view& top, const camera& grid, double radius) {
   std::vector<std::optional<Eigen::Vector3d>> out;

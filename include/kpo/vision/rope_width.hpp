@@ -27,6 +27,7 @@ struct distance_map {
   std::vector<detail::pixel_run> runs;  ///< scratch: the mask's foreground runs
 
   /// Index of pixel (x, y) in `dist`.
+  template <class = void>
   [[nodiscard]] std::size_t index(int x, int y) const noexcept {
     return static_cast<std::size_t>(y + detail::chamfer_frame) *
                static_cast<std::size_t>(width + 2 * detail::chamfer_frame) +
@@ -34,6 +35,7 @@ struct distance_map {
   }
   /// Distance (pixels) of pixel (x, y) to the nearest background pixel; 0 on background.
   /// Precondition: (x, y) in the image.
+  template <class = void>
   [[nodiscard]] double at(int x, int y) const noexcept {
     return dist[index(x, y)] / static_cast<double>(detail::chamfer_unit);
   }
@@ -41,6 +43,7 @@ struct distance_map {
 
 /// Computes the distance map of `mask` (nonzero = rope). Complexity O(W·H/8 + rope pixels).
 /// @throws invalid_image if the mask is not single-channel.
+template <class = void>
 inline void compute_distance_map(const view_u8& mask, distance_map& out) {
   if (mask.channels() != 1)
     detail::raise<invalid_image>("distance map: the mask has " + std::to_string(mask.channels()) +
@@ -55,8 +58,10 @@ namespace detail {
 // background pixel centre is between w/2 and w/2 + 1 away, on average w/2 + 1/2 for a band
 // at a random angle — and a band drawn as every pixel centre within r of a curve (w = 2r + 1
 // pixels across when axis-aligned) has it at r + 1/2 on average.
+template <class = void>
 [[nodiscard]] inline double width_from_centre_distance(double d) noexcept { return 2.0 * d; }
 
+template <class = void>
 [[nodiscard]] inline double median_of(std::vector<std::uint16_t>& v) {
   const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
   std::nth_element(v.begin(), mid, v.end());
@@ -68,6 +73,7 @@ namespace detail {
 /// pixels (pixels at least as far from the background as their four neighbours) — the centre
 /// line of every band. Returns 0 for an empty mask. Robust to noise blobs and pinholes as long
 /// as the rope has most of the ridge. Complexity O(W·H/4 + rope pixels).
+template <class = void>
 [[nodiscard]] inline double estimate_rope_width(const distance_map& dm) {
   std::vector<std::uint16_t> ridge;
   const std::ptrdiff_t W = dm.width + 2 * detail::chamfer_frame;
@@ -96,6 +102,7 @@ namespace detail {
 /// skeleton may run a pixel off the exact centre line). Returns 0 if the skeleton is empty.
 /// Complexity O(W·H/8 + skeleton pixels).
 /// @throws invalid_image if the skeleton's size differs from the distance map's.
+template <class = void>
 [[nodiscard]] inline double measure_rope_width(const distance_map& dm, const view_u8& skeleton) {
   if (skeleton.width() != dm.width || skeleton.height() != dm.height)
     detail::raise<invalid_image>("rope width: skeleton and distance map sizes differ");

@@ -29,6 +29,7 @@ class skeleton_tracer {
     std::sort(index_.begin(), index_.end());
   }
 
+  template <class = void>
   [[nodiscard]] int point_at(pixel_pos p) const {
     const auto k = key(p);
     const auto it =
@@ -104,6 +105,7 @@ class skeleton_tracer {
     return seg;
   }
 
+  template <class = void>
   [[nodiscard]] std::int64_t key(pixel_pos p) const noexcept {
     return std::int64_t{p.y} * s_.width() + p.x;
   }
@@ -122,6 +124,7 @@ class skeleton_tracer {
 /// Closed curves of the skeleton without any point are reported in `loops`.
 /// Complexity O(W·H + skeleton pixels · log points).
 /// @throws invalid_image if the skeleton is not single-channel or does not fit `g`.
+template <class = void>
 [[nodiscard]] inline skeleton_graph generate_segments(const view_u8& skeleton, skeleton_graph g) {
   if (skeleton.channels() != 1)
     detail::raise<invalid_image>("generate_segments: the skeleton has " +

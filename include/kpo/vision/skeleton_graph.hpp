@@ -54,6 +54,7 @@ struct skeleton_graph {
 
   /// Number of segment ends at each point (a segment from a point to itself counts twice).
   /// Complexity O(points + segments).
+  template <class = void>
   [[nodiscard]] std::vector<int> degrees() const {
     std::vector<int> d(points.size(), 0);
     for (const auto& s : segments) {

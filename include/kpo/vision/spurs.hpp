@@ -21,6 +21,7 @@ namespace kpo {
 /// Works on doubled segments (stage 4) as well as on single ones. Complexity O(points +
 /// segments).
 /// @throws invalid_image if `min_length` is negative or not finite.
+template <class = void>
 [[nodiscard]] inline skeleton_graph remove_spurs(skeleton_graph g, double min_length) {
   if (!(min_length >= 0) || !std::isfinite(min_length))
     detail::raise<invalid_image>("remove_spurs: the minimum length must be a finite number >= 0");

@@ -24,6 +24,7 @@ namespace kpo {
 /// Complexity O(chain length).
 /// @throws invalid_image if `upper` does not have one entry per passage, or marks both or
 /// neither passage of a crossing upper.
+template <class = void>
 [[nodiscard]] inline kdata to_kdata(const traced_rope& rope, const std::vector<bool>& upper,
                                     const camera& cam) {
   const std::size_t n = rope.crossing_of.size();

@@ -51,6 +51,7 @@ struct crossing_heights {
 
 namespace detail {
 
+template <class = void>
 inline double median_in_place(std::vector<std::uint16_t>& v) {
   const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
   std::nth_element(v.begin(), mid, v.end());
@@ -72,6 +73,7 @@ inline double median_in_place(std::vector<std::uint16_t>& v) {
 /// @throws invalid_image naming the crossing's pixel if a strand has no height data there
 /// (even over a doubled stretch), or the two strands' median heights differ by no more than
 /// `opt.min_difference` (at least: they are equal).
+template <class = void>
 [[nodiscard]] inline std::vector<bool> vertical_positions(
     const traced_rope& rope, const view_u16& height, double rope_width,
     const vertical_options& opt = {}, std::vector<crossing_heights>* heights = nullptr) {

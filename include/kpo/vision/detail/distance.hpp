@@ -23,6 +23,7 @@ inline constexpr int chamfer_frame = 2;
 /// Euclidean distance to the nearest background pixel centre. Stored with a two-pixel frame:
 /// `dist[(y+2)·(W+4) + x+2]`. Only the foreground runs are swept, forwards then backwards.
 /// Complexity O(W·H / 8 + foreground pixels).
+template <class = void>
 inline void chamfer_distance(const view_u8& m, std::vector<std::uint16_t>& dist,
                              std::vector<pixel_run>& runs) {
   const int w = m.width();

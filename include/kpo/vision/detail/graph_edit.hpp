@@ -13,6 +13,7 @@
 namespace kpo::detail {
 
 /// The segment traversed the other way.
+template <class = void>
 [[nodiscard]] inline skeleton_segment reversed(skeleton_segment s) {
   std::swap(s.from, s.to);
   std::swap(s.from_pixel, s.to_pixel);
@@ -21,6 +22,7 @@ namespace kpo::detail {
 }
 
 /// Drops the points no segment touches and renumbers the rest (order kept).
+template <class = void>
 inline void drop_unused_points(skeleton_graph& g) {
   const std::vector<int> deg = g.degrees();
   std::vector<int> remap(g.points.size(), -1);
@@ -42,6 +44,7 @@ inline void drop_unused_points(skeleton_graph& g) {
 /// junctions with one segment end into ends, and moves a closed curve that has become a
 /// single loop segment at a degree-2 point into `loops`. Repeats until nothing changes, then
 /// drops the unused points.
+template <class = void>
 inline void dissolve_degree_two(skeleton_graph& g) {
   bool changed = true;
   while (changed) {

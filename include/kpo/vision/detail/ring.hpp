@@ -16,11 +16,13 @@ inline constexpr int ring_dx[8] = {1, 1, 0, -1, -1, -1, 0, 1};
 inline constexpr int ring_dy[8] = {0, -1, -1, -1, 0, 1, 1, 1};
 
 /// Whether (x, y) is a skeleton pixel (outside the image: no).
+template <class = void>
 [[nodiscard]] inline bool on_skeleton(const view_u8& s, int x, int y) noexcept {
   return x >= 0 && y >= 0 && x < s.width() && y < s.height() && s.row(y)[x] != 0;
 }
 
 /// Ring code of (x, y): bit i set when ring position i is a skeleton pixel.
+template <class = void>
 [[nodiscard]] inline unsigned ring_code(const view_u8& s, int x, int y) noexcept {
   unsigned c = 0;
   for (unsigned i = 0; i < 8; ++i)
@@ -37,6 +39,7 @@ inline constexpr int ring_dy[8] = {0, -1, -1, -1, 0, 1, 1, 1};
 
 /// Splits the ring into its runs of consecutive neighbours; returns how many (≤ 4), each as a
 /// bit mask of ring positions. A full ring is one run.
+template <class = void>
 inline int ring_runs(unsigned code, unsigned (&runs)[4]) noexcept {
   code &= 0xFFu;
   if (code == 0) return 0;
@@ -73,6 +76,7 @@ inline int ring_runs(unsigned code, unsigned (&runs)[4]) noexcept {
 }
 
 /// Length of the step between two 8-adjacent pixels (1 or √2).
+template <class = void>
 [[nodiscard]] inline double step_length(const pixel_pos& a, const pixel_pos& b) noexcept {
   return (a.x != b.x && a.y != b.y) ? 1.4142135623730951 : 1.0;
 }

@@ -31,6 +31,7 @@ struct run_component {
 
 /// Runs of pixels that are foreground (`foreground` = true: value ≠ 0) or background, in
 /// raster order. Complexity O(W·H).
+template <class = void>
 inline void find_runs(const view_u8& m, bool foreground, std::vector<pixel_run>& runs) {
   runs.clear();
   const int w = m.width();
@@ -49,6 +50,7 @@ inline void find_runs(const view_u8& m, bool foreground, std::vector<pixel_run>&
 /// Labels runs (raster order, as `find_runs` gives them) into connected components:
 /// 8-connectivity when `eight`, else 4-connectivity. `label[i]` receives the component of run i;
 /// components are numbered in raster order of their first pixel. Complexity O(runs · α).
+template <class = void>
 inline std::vector<run_component> label_runs(const std::vector<pixel_run>& runs, bool eight,
                                              int width, int height, std::vector<int>& label) {
   const std::size_t n = runs.size();

@@ -34,6 +34,7 @@ inline void for_each_nonzero(const view_u8& m, F&& f) {
 
 /// The first x ≥ x0 in row `r` (length w) whose pixel is zero (`zero` = true) or nonzero
 /// (`zero` = false); w if none. Whole words are skipped where possible.
+template <class = void>
 [[nodiscard]] inline int find_in_row(const std::uint8_t* r, int x0, int w, bool zero) noexcept {
   int x = x0;
   while (x < w) {
