@@ -39,9 +39,9 @@ set(_cam ${_cf}/workcell_camera.json)
 set(_o ${_cf}/overhand)
 set(_e ${_cf}/figure-eight)
 set(_commands_tests)
-# Under-crossings (overhand step 2, figure-eight steps 2 and 4) plan, but the capsule check finds
-# the two forearms too close in the default workcell (docs/manipulation.md, an open problem):
-# exit 1 with the reason.
+# Every step of both plans is executable in the default workcell (docs/manipulation.md), the
+# under-crossings (overhand step 2, figure-eight steps 2 and 4) with the helper's lift and swing
+# aside, both arms within limits and speeds and clear of each other.
 foreach(i 1 3)
   math(EXPR _f "${i} - 1")
   kpo_cli_test(NAME commands.overhand.step${i} EXIT 0
@@ -50,25 +50,18 @@ foreach(i 1 3)
          --camera ${_cam})
   list(APPEND _commands_tests cli.commands.overhand.step${i})
 endforeach()
-foreach(i 1 3)
+foreach(i 1 2 3 4)
   math(EXPR _f "${i} - 1")
   kpo_cli_test(NAME commands.figure_eight.step${i} EXIT 0
-    STDOUT "main release_rope\n.*within limits yes, speeds yes"
+    STDOUT "main release_rope\n.*within limits yes, speeds yes.*clearance: links"
     ARGS commands --plan ${_e}_plan.json --step ${i} --present ${_e}_${_f}_rgb.png:${_e}_${_f}_height.png
          --camera ${_cam})
   list(APPEND _commands_tests cli.commands.figure_eight.step${i})
 endforeach()
-foreach(i 2 4)
-  math(EXPR _f "${i} - 1")
-  kpo_cli_test(NAME commands.figure_eight.step${i} EXIT 1
-    STDOUT "helper grasp_rope .*not executable: under-crossing: the arms come within -?[0-9.]+ m of each other \\(main link [0-9] - helper "
-    ARGS commands --plan ${_e}_plan.json --step ${i} --present ${_e}_${_f}_rgb.png:${_e}_${_f}_height.png
-         --camera ${_cam})
-  list(APPEND _commands_tests cli.commands.figure_eight.step${i})
-endforeach()
-# Step 2 of the overhand goes under: the helper arm holds the crossed segment up.
-kpo_cli_test(NAME commands.overhand.under EXIT 1
-  STDOUT "1\\. helper grasp_rope .*\n2\\. helper lift_rope dz=0\\.0600\n3\\. main grasp_rope .*helper move_rope .*\n[0-9]+\\. helper release_rope\nnot executable: under-crossing: the arms come within"
+# Step 2 of the overhand goes under: the helper lifts the crossed strand and carries it aside,
+# the main arm drags the terminal through, the helper lays the strand back over it.
+kpo_cli_test(NAME commands.overhand.under EXIT 0
+  STDOUT "1\\. +helper grasp_rope .*\n2\\. +helper lift_rope dz=0\\.1000\n3\\. +helper move_rope .*\n4\\. +main grasp_rope .*main release_rope\n[0-9]+\\. +helper move_rope .*helper release_rope\n.*main arm: .*within limits yes, speeds yes.*helper arm: .*within limits yes, speeds yes.*clearance: links"
   ARGS commands --plan ${_o}_plan.json --step 2 --present ${_o}_1_rgb.png:${_o}_1_height.png --camera ${_cam})
 kpo_cli_test(NAME commands.overhand.json EXIT 0
   STDOUT "^\\{\"parameters\":\\{\"grasp\":\\{\"x\":0\\.[0-9]+,\"y\":[-0-9.e]+,\"z\":[0-9.e-]+,\"theta\":[-0-9.e]+\\},\"cross\":\\{.*\"via\":\\[\\{.*\\}\\]\\},\"commands\":\\[\\{\"arm\":\"main\",\"cmd\":\"grasp_rope\",\"x\":.*\\{\"arm\":\"main\",\"cmd\":\"lift_rope\",\"dz\":0\\.1\\}.*\\{\"arm\":\"main\",\"cmd\":\"release_rope\"\\}\\]\\}\n$"

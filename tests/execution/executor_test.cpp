@@ -98,16 +98,40 @@ struct rig {
 
 }  // namespace
 
-TEST_CASE("executor: with the default planner an under-crossing whose arms would clash is not executed", "[execution]") {
-  // The bundled overhand's second step goes under the crossed segment; in the default workcell
-  // the two forearms cannot keep their margin for it (docs/manipulation.md). The executor must
-  // record it as not executable, with the clearance named, and never send it to the arms.
+TEST_CASE("executor: with the default planner every step of the overhand runs, the under-crossing with both arms clear", "[execution]") {
+  // The bundled overhand's second step goes under the crossed segment: the helper lifts the
+  // strand and carries it aside while the main arm drags the terminal through
+  // (docs/manipulation.md). With the default margin between the arms it is executable.
   const plan& pl = fixture().pl;
   std::vector<std::size_t> order;
   for (std::size_t i = 0; i < pl.states.size(); ++i) order.push_back(i);
   scripted_source src = source_of(order);
   rig r;
   const workcell_planner strict{r.cell, {}, {}};
+  const run_record rec = execute_plan(pl, src, workcell_view_camera(), r.main, r.helper, strict, r.opt);
+  INFO(rec.outcome.message);
+  for (const auto& s : rec.steps) INFO(s.move + ": " + s.failure);
+  REQUIRE(rec.outcome.success);
+  CHECK(rec.outcome.final_knot == "3_1");
+  bool under = false;
+  for (const executed_step& s : rec.steps)
+    if (s.move.find("under") != std::string::npos) under = s.status == step_outcome::matched;
+  CHECK(under);
+  CHECK(r.log.str().find("\"helper\"") != std::string::npos);  // the helper arm moved
+}
+
+TEST_CASE("executor: an under-crossing whose arms would come too close is refused and never executed", "[execution]") {
+  // A margin the under-crossing's two arms cannot keep (10 cm between their capsules): the planner
+  // refuses the under-crossing, the executor records it with the clearance named, and the
+  // helper arm is never sent a motion.
+  const plan& pl = fixture().pl;
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < pl.states.size(); ++i) order.push_back(i);
+  scripted_source src = source_of(order);
+  rig r;
+  step_options far;
+  far.motion.min_clearance = 0.10;
+  const workcell_planner strict{r.cell, far, {}};
   const run_record rec = execute_plan(pl, src, workcell_view_camera(), r.main, r.helper, strict, r.opt);
   INFO(rec.outcome.message);
   CHECK_FALSE(rec.outcome.success);
@@ -119,6 +143,7 @@ TEST_CASE("executor: with the default planner an under-crossing whose arms would
     CHECK(s.failure.find("arms come within") != std::string::npos);
   }
   CHECK(refused_under);
+  CHECK(r.log.str().find("\"helper\"") == std::string::npos);  // the helper was never moved
 }
 
 TEST_CASE("executor: a world that does what the plan says gives a matched run and a full record", "[execution]") {
