@@ -8,9 +8,11 @@ if(PROJECT_IS_TOP_LEVEL AND NOT DEFINED CMAKE_CXX_COMPILER_LAUNCHER)
   find_program(KPO_CCACHE ccache)
   if(KPO_CCACHE)
     # base_dir = this source tree: ccache hashes paths inside it relative to the build directory,
-    # so two clones at different places (a CI checkout, a worktree) share cache entries.
+    # so two clones at different places (a CI checkout, a worktree) share cache entries. With -g
+    # ccache also hashes the working directory (the absolute build directory) unless told not
+    # to (hash_dir, off here): without that a clone elsewhere hits nothing.
     set(CMAKE_CXX_COMPILER_LAUNCHER
-        ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} ${KPO_CCACHE})
+        ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} CCACHE_NOHASHDIR=1 ${KPO_CCACHE})
   endif()
 endif()
 
