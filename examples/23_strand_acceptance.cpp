@@ -104,14 +104,9 @@ int main(int argc, char** argv) {
   double worst_dir = 0;
   std::string worst_dir_what;
   for (int i = first; i < first + n; ++i) {
-    kpo::testing::strand_image_config cfg;
-    cfg.rope_width = 6 + (i * 7919) % 7;
-    cfg.loops = 1 + i % 2;
-    cfg.touch = i % 10 == 9;
-    // Every other frame draws its designed crossings from the shallow end.
-    if (i % 2 == 0) cfg.max_angle = 30;
+    const kpo::testing::strand_image_config cfg = kpo::testing::strand_acceptance_config(i);
     const kpo::camera cam = kpo::testing::strand_image_camera(cfg);
-    const auto g = kpo::testing::try_strand_image(cfg, 5000 + static_cast<unsigned>(i), cam);
+    const auto g = kpo::testing::try_strand_image(cfg, kpo::testing::strand_acceptance_seed(i), cam);
     if (!g) {
       ++not_generated;
       continue;

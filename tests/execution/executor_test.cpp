@@ -3,7 +3,9 @@
 // the visitor's order, the record, replanning decisions on hand-made mismatches, refusals and
 // named errors.
 #include <catch2/catch.hpp>
+
 #include <deque>
+#include <numeric>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -62,6 +64,13 @@ scripted_source source_of(const std::vector<std::size_t>& states) {
   return s;
 }
 
+// A camera that shows every plan state in order: a world that does what the plan says.
+scripted_source faithful_source() {
+  std::vector<std::size_t> order(fixture().pl.states.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  return source_of(order);
+}
+
 // Logs the stages in the order the executor calls them.
 struct order_visitor : executor_visitor {
   std::vector<std::string>* log;
@@ -103,9 +112,7 @@ TEST_CASE("executor: with the default planner every step of the overhand runs, t
   // strand and carries it aside while the main arm drags the terminal through
   // (docs/manipulation.md). With the default margin between the arms it is executable.
   const plan& pl = fixture().pl;
-  std::vector<std::size_t> order;
-  for (std::size_t i = 0; i < pl.states.size(); ++i) order.push_back(i);
-  scripted_source src = source_of(order);
+  scripted_source src = faithful_source();
   rig r;
   const workcell_planner strict{r.cell, {}, {}};
   const run_record rec = execute_plan(pl, src, workcell_view_camera(), r.main, r.helper, strict, r.opt);
@@ -125,9 +132,7 @@ TEST_CASE("executor: an under-crossing whose arms would come too close is refuse
   // refuses the under-crossing, the executor records it with the clearance named, and the
   // helper arm is never sent a motion.
   const plan& pl = fixture().pl;
-  std::vector<std::size_t> order;
-  for (std::size_t i = 0; i < pl.states.size(); ++i) order.push_back(i);
-  scripted_source src = source_of(order);
+  scripted_source src = faithful_source();
   rig r;
   step_options far;
   far.motion.min_clearance = 0.10;
@@ -149,9 +154,7 @@ TEST_CASE("executor: an under-crossing whose arms would come too close is refuse
 TEST_CASE("executor: a world that does what the plan says gives a matched run and a full record", "[execution]") {
   const plan& pl = fixture().pl;
   REQUIRE(pl.steps.size() == 3);
-  std::vector<std::size_t> order;
-  for (std::size_t i = 0; i < pl.states.size(); ++i) order.push_back(i);
-  scripted_source src = source_of(order);
+  scripted_source src = faithful_source();
   rig r;
   std::vector<std::string> log;
   order_visitor hooks(log);  // passed by reference: the caller keeps what it logged

@@ -196,14 +196,9 @@ TEST_CASE("strand images: bad configurations are refused by name", "[vision][gen
 TEST_CASE("strand images: the misread frames of the acceptance count are rejected by name",
           "[vision][generator][regression]") {
   for (const int i : {101, 249, 389}) {
-    // example_23_strand_acceptance's configuration of frame i.
-    kpo::testing::strand_image_config cfg;
-    cfg.rope_width = 6 + (i * 7919) % 7;
-    cfg.loops = 1 + i % 2;
-    cfg.touch = i % 10 == 9;
-    if (i % 2 == 0) cfg.max_angle = 30;
+    const kpo::testing::strand_image_config cfg = kpo::testing::strand_acceptance_config(i);
     const kpo::camera cam = kpo::testing::strand_image_camera(cfg);
-    const auto g = kpo::testing::try_strand_image(cfg, 5000 + static_cast<unsigned>(i), cam);
+    const auto g = kpo::testing::try_strand_image(cfg, kpo::testing::strand_acceptance_seed(i), cam);
     REQUIRE(g);
     CAPTURE(i);
     kpo::pipeline_options opt;
@@ -222,11 +217,9 @@ TEST_CASE("stage 9 refuses a height difference under its minimum by name",
   // Frame 101 of the acceptance count: with no minimum its near-tie crossing is guessed (and
   // wrongly: the truth has the other strand on top); the default minimum, 0.1 rope widths,
   // refuses it.
-  kpo::testing::strand_image_config cfg;
-  cfg.rope_width = 6 + (101 * 7919) % 7;
-  cfg.loops = 2;
+  const kpo::testing::strand_image_config cfg = kpo::testing::strand_acceptance_config(101);
   const kpo::camera cam = kpo::testing::strand_image_camera(cfg);
-  const auto g = kpo::testing::try_strand_image(cfg, 5101, cam);
+  const auto g = kpo::testing::try_strand_image(cfg, kpo::testing::strand_acceptance_seed(101), cam);
   REQUIRE(g);
   kpo::pipeline_options opt;
   opt.start = g->truth_kdata.points.front().table;

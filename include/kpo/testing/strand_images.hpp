@@ -291,6 +291,21 @@ inline double clamp_byte(double v) { return std::clamp(v, 0.0, 255.0); }
   return camera(0.001, Eigen::Vector2d(-0.0005 * cfg.width, 0.0005 * cfg.height), 0.0001);
 }
 
+/// Frame `i` of the strand acceptance count (examples/23_strand_acceptance.cpp): its
+/// configuration (rope width 6–12 px, one or two loops, strands brought to touch in every tenth
+/// frame, every other frame's designed crossings from the shallow end, ≤ 30°) and its seed
+/// (`strand_acceptance_seed`), so that tests replay the count's frames.
+[[nodiscard]] inline strand_image_config strand_acceptance_config(int i) {
+  strand_image_config cfg;
+  cfg.rope_width = 6 + (i * 7919) % 7;
+  cfg.loops = 1 + i % 2;
+  cfg.touch = i % 10 == 9;
+  if (i % 2 == 0) cfg.max_angle = 30;
+  return cfg;
+}
+/// The seed of frame `i` of the strand acceptance count.
+[[nodiscard]] inline unsigned strand_acceptance_seed(int i) { return 5000 + static_cast<unsigned>(i); }
+
 /// A random rope frame as `cfg` describes, reproducible from `seed`, drawn through `cam`
 /// (orthographic; see `strand_image_camera`). Returns nothing when no layout satisfying the
 /// constraints (inside the image, loops ≥ `min_loop` widths, every crossing ≥ `min_angle` − 1°
