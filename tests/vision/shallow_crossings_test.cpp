@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -188,14 +189,12 @@ TEST_CASE("strand images: bad configurations are refused by name", "[vision][gen
 }
 
 // Frames example_23_strand_acceptance misread before stage 9 refused near-ties (docs/vision.md,
-// stage 9): frame 101 swapped one crossing's over/under (the two strands' median heights 0.095
-// rope widths apart), frames 249 and 389 took a contact band for a shallow crossing whose two
-// "strands" are one rope high (0.03 and 0.09 widths apart). Each must now be read exactly or
-// rejected by name; the near-tie ones are rejected naming the crossing. (Frame 83, 0.14 w apart,
-// is above the 0.1 w minimum and still misread; see docs/vision.md, Known limits.)
+// stage 9): frames 249 and 389 took a contact band for a shallow crossing whose two "strands"
+// are one rope high (0.03 and 0.09 widths apart). Each must now be read exactly or rejected by
+// name, the near-tie naming the crossing.
 TEST_CASE("strand images: the misread frames of the acceptance count are rejected by name",
           "[vision][generator][regression]") {
-  for (const int i : {101, 249, 389}) {
+  for (const int i : {249, 389}) {
     const kpo::testing::strand_image_config cfg = kpo::testing::strand_acceptance_config(i);
     const kpo::camera cam = kpo::testing::strand_image_camera(cfg);
     const auto g = kpo::testing::try_strand_image(cfg, kpo::testing::strand_acceptance_seed(i), cam);
@@ -212,14 +211,47 @@ TEST_CASE("strand images: the misread frames of the acceptance count are rejecte
   }
 }
 
+// Frames 83, 101 and 345 of the acceptance count had one crossing's over/under swapped (83 and
+// 101 as near-ties, 0.14 and 0.095 rope widths apart; 345 with 0.68 w the wrong way round). The
+// cause was one: the shaded side of the rope left a hole in the mask beside the crossing, stage
+// 7 merged the hole's two junctions with the crossing's, and the crossing was placed at the mean
+// of all of them, one or two rope widths along one strand — where stage 9 then read that
+// strand's height inside the overlap. The crossing is now where the two strands' lines meet on
+// the merged point; each is read exactly, with a clear height difference, at the drawn crossing.
+TEST_CASE("strand images: a crossing beside a hole in the mask is placed where the strands cross",
+          "[vision][generator][regression]") {
+  for (const int i : {83, 101, 345}) {
+    const kpo::testing::strand_image_config cfg = kpo::testing::strand_acceptance_config(i);
+    const kpo::camera cam = kpo::testing::strand_image_camera(cfg);
+    const auto g = kpo::testing::try_strand_image(cfg, kpo::testing::strand_acceptance_seed(i), cam);
+    REQUIRE(g);
+    CAPTURE(i);
+    kpo::pipeline_options opt;
+    opt.start = g->truth_kdata.points.front().table;
+    const kpo::pipeline_stages st = kpo::extract_kdata_stages(g->image.view(), cam, opt);
+    CHECK(kpo::kdata_to_pdata(st.result) == g->truth_pdata);
+    REQUIRE(st.heights.size() == st.rope.crossings.size());
+    for (std::size_t c = 0; c < st.rope.crossings.size(); ++c) {
+      const Eigen::Vector2d at = st.rope.crossings[c].centre;
+      CAPTURE(at.transpose());
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const auto& t : g->passages) nearest = std::min(nearest, (cam.to_pixel(t.at) - at).norm());
+      CHECK(nearest <= g->rope_width);
+      const double lift = std::abs(st.heights[c].median[0] - st.heights[c].median[1]);
+      CHECK(lift > cam.height_value(0.5 * g->rope_width * cam.meters_per_pixel()) -
+                       cam.height_value(0.0));
+    }
+  }
+}
+
 TEST_CASE("stage 9 refuses a height difference under its minimum by name",
           "[vision][vertical][example]") {
-  // Frame 101 of the acceptance count: with no minimum its near-tie crossing is guessed (and
-  // wrongly: the truth has the other strand on top); the default minimum, 0.1 rope widths,
-  // refuses it.
-  const kpo::testing::strand_image_config cfg = kpo::testing::strand_acceptance_config(101);
+  // Frame 389 of the acceptance count: two strands lie in contact and the band is taken for a
+  // shallow crossing whose two "strands" are one rope high. With no minimum the near-tie is
+  // guessed (and wrongly); the default minimum, 0.1 rope widths, refuses it by name.
+  const kpo::testing::strand_image_config cfg = kpo::testing::strand_acceptance_config(389);
   const kpo::camera cam = kpo::testing::strand_image_camera(cfg);
-  const auto g = kpo::testing::try_strand_image(cfg, kpo::testing::strand_acceptance_seed(101), cam);
+  const auto g = kpo::testing::try_strand_image(cfg, kpo::testing::strand_acceptance_seed(389), cam);
   REQUIRE(g);
   kpo::pipeline_options opt;
   opt.start = g->truth_kdata.points.front().table;

@@ -118,9 +118,20 @@ TEST_CASE("strand_centre: where two strands' lines meet, else the junction",
   }
   cp.partner = kpo::detail::pair_branches(cp.dir);
   CHECK(cp.partner == std::array<int, 4>{1, 0, 3, 2});
-  const auto [centre, sin_angle] = kpo::detail::strand_centre(px, cp, c, 8.0, {});
+  const auto [centre, sin_angle] = kpo::detail::strand_centre(px, cp, c, {}, 8.0, {});
   CHECK(sin_angle == Approx(std::sin(2 * a)).epsilon(0.05));
   CHECK((centre - x0).norm() < 0.5);
+  // A merged point whose mean lies two rope widths along a strand (the junctions of a hole in
+  // the mask beside the crossing were merged with the crossing's): the lines' intersection is
+  // taken when it lies on the point's own pixels, and not when it lies on none of them.
+  const Vector2d far_mean = x0 + 16.0 * at_angle(dirs[0]);
+  const std::vector<kpo::pixel_pos> merged = {{50, 40}, {51, 40}, {62, 47}, {64, 48}};
+  const auto [on_point, s1] = kpo::detail::strand_centre(px, cp, far_mean, merged, 8.0, {});
+  CHECK((on_point - x0).norm() < 0.5);
+  const std::vector<kpo::pixel_pos> elsewhere = {{62, 47}, {64, 48}, {70, 52}};
+  const auto [off_point, s2] = kpo::detail::strand_centre(px, cp, far_mean, elsewhere, 8.0, {});
+  CHECK(off_point == far_mean);
+  CHECK(s1 == s2);
   // Shallower than |sin| 0.2: the junction's own centre.
   std::array<std::vector<Vector2d>, 4> flat;
   const double f = 0.05;
@@ -130,7 +141,7 @@ TEST_CASE("strand_centre: where two strands' lines meet, else the junction",
     cp.dir[b] = kpo::detail::branch_direction(flat[b], c, 6, 16);
   }
   cp.partner = kpo::detail::pair_branches(cp.dir);
-  const auto [fc, fs] = kpo::detail::strand_centre(flat, cp, c, 8.0, {});
+  const auto [fc, fs] = kpo::detail::strand_centre(flat, cp, c, {}, 8.0, {});
   CHECK(fs < 0.2);
   CHECK(fc == c);
 }

@@ -13,6 +13,7 @@
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <span>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -312,12 +313,17 @@ template <class = void>
 
 /// Where the two strands of a paired crossing meet: the intersection of their lines (each
 /// through the mean of its two branches' stretch means, along its through-direction) when the
-/// strands are not too shallow (|sin| > 0.2) and it lies within `w` of the junction's centre
-/// `c`; else `c`. Also returns |sin| of the angle between the strands.
+/// strands are not too shallow (|sin| > 0.2) and it lies on the crossing's own junction region —
+/// within `w` of its centre `c` or of one of its `pixels` (a merged point's junctions and
+/// bridges); else `c`. The mean `c` alone is not where the strands cross when the merged point
+/// also holds the junctions of a hole next to the crossing (a ragged mask beside it): the mean
+/// then lies a rope width or two along one strand, and stage 9 would read that strand's height
+/// inside the overlap. Also returns |sin| of the angle between the strands.
 template <class = void>
 inline std::pair<Eigen::Vector2d, double> strand_centre(
     const std::array<std::vector<Eigen::Vector2d>, 4>& px, const crossing_pairing& cp,
-    const Eigen::Vector2d& c, double w, const reorder_options& opt) {
+    const Eigen::Vector2d& c, std::span<const pixel_pos> pixels, double w,
+    const reorder_options& opt) {
   const int a0 = 0, a1 = cp.partner[0];
   int b0 = 1;
   while (b0 == a1) ++b0;
@@ -332,8 +338,12 @@ inline std::pair<Eigen::Vector2d, double> strand_centre(
   const Eigen::Vector2d pb = 0.5 * (mean(b0) + mean(b1));
   const double sin_angle = std::abs(cross2(ua, ub));
   if (sin_angle > 0.2)
-    if (const auto x = line_intersection(pa, ua, pb, ub); x && (x->point - c).norm() <= w)
-      return {x->point, sin_angle};
+    if (const auto x = line_intersection(pa, ua, pb, ub)) {
+      bool on_point = (x->point - c).norm() <= w;
+      for (std::size_t k = 0; k < pixels.size() && !on_point; ++k)
+        on_point = (x->point - Eigen::Vector2d(pixels[k].x, pixels[k].y)).norm() <= w;
+      if (on_point) return {x->point, sin_angle};
+    }
   return {c, sin_angle};
 }
 
@@ -384,7 +394,7 @@ inline crossing_pairing pair_crossing(const skeleton_graph& g, const std::vector
           "the junction at pixel " + pixel_text(c.x(), c.y()) +
           " is not a crossing: its four branches do not continue straight through it");
     }
-  std::tie(cp.centre, cp.sin_angle) = strand_centre(px, cp, c, w, opt);
+  std::tie(cp.centre, cp.sin_angle) = strand_centre(px, cp, c, g.points[i].pixels, w, opt);
   return cp;
 }
 
