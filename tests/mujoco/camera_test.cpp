@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "kpo/geometry/centreline.hpp"
 #include "kpo/geometry/kdata_to_pdata.hpp"
 #include "kpo/sim/mujoco/world.hpp"
 #include "kpo/vision/pipeline.hpp"
@@ -10,12 +11,15 @@
 using namespace kpo;
 using namespace kpo::test_mj;
 
-TEST_CASE("mujoco camera: frames after the arms retreat show the simulated rope", "[mujoco]") {
-  mujoco_world w;
-  w.place_rope(c_shape());
-  w.advance(0.3);
+// One drag for two properties: an end dragged over the rope at lift height makes exactly one
+// new crossing with the dragged part on top (read from the simulator's centreline), and the
+// camera's frame after the arm retreats gives the vision pipeline that same P-data.
+TEST_CASE(
+    "mujoco camera: an end dragged over the rope at lift height crosses it on top and the "
+    "camera's frame shows that crossing",
+    "[mujoco]") {
+  mujoco_world w = c_world();
   mujoco_top_camera cam(w);
-  // Drag the start end over the lower strand, as the grasp tests do.
   const arm_id a = arm_id::main;
   const auto [g, yaw] = rope_at(w, 0.02);
   REQUIRE(pick(w, a, g, yaw).holding);
@@ -25,9 +29,18 @@ TEST_CASE("mujoco camera: frames after the arms retreat show the simulated rope"
   // The hand is over the table: the camera refuses and names it.
   CHECK_THROWS_WITH(cam.next(), Catch::Contains("main arm"));
   w.gripper(a, gripper_action::open);
-  run(w, a, line_path(w, a, {d + Eigen::Vector3d(0, 0, 0.25)}, yaw));
+  run(w, a, line_path(w, a, {d + Eigen::Vector3d(0, 0, 0.10)}, yaw));
   run(w, a, joint_move(w, a, pa10::joint_vector::Zero()));  // upright, out of view
-  w.advance(0.3);
+  // The simulator's rope: one crossing, the dragged part (the start terminal's) the earlier
+  // passage and on top.
+  const auto p = w.centreline();
+  const auto xs = find_self_crossings(p);
+  REQUIRE(xs.size() == 1);
+  CHECK(xs[0].first_chord < p.size() / 4);  // within the start terminal's quarter
+  CHECK(xs[0].first_z > xs[0].second_z);
+  CAPTURE(w.run_integrity().min_gap_radii, w.run_integrity().length_error,
+          w.run_integrity().gap_link_a, w.run_integrity().gap_link_b);
+  CHECK(w.run_integrity().ok());
   REQUIRE_FALSE(cam.occlusion());
   const auto f = cam.next();
   REQUIRE(f);

@@ -103,6 +103,7 @@ TEST_CASE("mujoco world from a workcell: the simulated hands are the planner's",
   random_engine rng(17);
   for (int trial = 0; trial < 4; ++trial) {
     mujoco_world_config t = c;
+    t.rope.links = 16;  // the hands' poses do not depend on the rope; each world is compiled
     pa10::joint_vector q[2];
     for (int a = 0; a < 2; ++a) {
       const pa10_parameters& k = (a == 0 ? t.main : t.helper).kinematics;
@@ -117,7 +118,9 @@ TEST_CASE("mujoco world from a workcell: the simulated hands are the planner's",
     }
   }
   // The world starts at the cell's home joints.
-  mujoco_world home(c);
+  mujoco_world_config hc = c;
+  hc.rope.links = 16;
+  mujoco_world home(hc);
   CHECK((home.joints(arm_id::helper) - cell.helper.home).norm() < 1e-12);
 }
 

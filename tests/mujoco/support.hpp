@@ -96,6 +96,19 @@ inline pa10::joint_vector ready(const mujoco_world& w, arm_id a, const Eigen::Ve
   return r.q;
 }
 
+// Starts arm `a` of the world configuration `c` hand-down `above` metres over `p` (tool x
+// along `yaw`), so that a case whose property is not the approach from upright skips it: the
+// approach is seconds of simulated time with the whole rope (the world's own tests of arm
+// motion are the FK, limit and table cases of world_test.cpp).
+inline void start_above(mujoco_world_config& c, arm_id a, const Eigen::Vector3d& p, double yaw,
+                        double above = 0.05) {
+  mujoco_arm_config& arm = a == arm_id::main ? c.main : c.helper;
+  const srs_ik_result r =
+      pa10(arm.kinematics).solve(hand_down(p + Eigen::Vector3d(0, 0, above), yaw));
+  if (!r.ok()) throw std::runtime_error("no hand-down pose above the point");
+  arm.initial = r.q;
+}
+
 // A point at arc length `s` along the polyline `p`, and the unit direction there.
 inline std::pair<Eigen::Vector3d, Eigen::Vector3d> along(const std::vector<Eigen::Vector3d>& p,
                                                          double s) {
@@ -131,6 +144,24 @@ inline std::vector<Eigen::Vector3d> c_shape(double len = 0.8, double z = 0.006) 
   return p;
 }
 
+// The default world with the C-shaped rope dropped and settled (0.5 s), the main arm starting
+// 5 cm above the rope's start end (arc length 2 cm, the point the grasp cases pick) and, if
+// `s_helper` >= 0, the helper 5 cm above the rope at that arc length.
+inline mujoco_world c_world(double s_helper = -1) {
+  mujoco_world_config c;
+  const std::vector<Eigen::Vector3d> shape = c_shape();
+  const auto above = [&](arm_id a, double s) {
+    const auto [p, d] = along(shape, s);
+    start_above(c, a, {p.x(), p.y(), c.rope.radius()}, std::atan2(d.y(), d.x()));
+  };
+  above(arm_id::main, 0.02);
+  if (s_helper >= 0) above(arm_id::helper, s_helper);
+  mujoco_world w(c);
+  w.place_rope(shape);
+  w.advance(0.5);
+  return w;
+}
+
 // Runs a motion and requires it to complete (printing why not).
 inline void run(mujoco_world& w, arm_id a, const joint_trajectory& t) {
   const motion_result r = w.execute(a, t);
@@ -138,7 +169,7 @@ inline void run(mujoco_world& w, arm_id a, const joint_trajectory& t) {
   REQUIRE(r.ok());
 }
 
-// Ready above `p` (+5 cm), down onto it, close; returns the gripper's answer.
+// Ready above `p` (+5 cm), down onto it (10 cm/s), close; returns the gripper's answer.
 // A hand already pointing down goes there in straight lines (up first if it is low).
 inline gripper_result pick(mujoco_world& w, arm_id a, const Eigen::Vector3d& p, double yaw) {
   const Eigen::Isometry3d t = w.tool_pose(a);
@@ -151,7 +182,7 @@ inline gripper_result pick(mujoco_world& w, arm_id a, const Eigen::Vector3d& p, 
     run(w, a, joint_move(w, a, ready(w, a, p + Eigen::Vector3d(0, 0, 0.25), yaw)));
     run(w, a, line_path(w, a, {above}, yaw));
   }
-  run(w, a, line_path(w, a, {p}, yaw, 0.05));
+  run(w, a, line_path(w, a, {p}, yaw, 0.1));
   return w.gripper(a, gripper_action::close);
 }
 

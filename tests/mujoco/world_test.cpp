@@ -128,7 +128,7 @@ TEST_CASE("mujoco world: dropped ropes settle keeping their crossings", "[mujoco
     mujoco_world w(cfg);
     w.place_rope(start);
     const pdata before = w.rope_pdata();
-    w.advance(2.0);  // dropped and settled
+    w.advance(1.0);  // dropped (2 mm) and settled
     const pdata settled = w.rope_pdata();
     CHECK(settled == before);
     CHECK(w.run_integrity().ok());
@@ -150,7 +150,7 @@ TEST_CASE("mujoco world: the same seed gives the same rope", "[mujoco]") {
   const auto run = [&](std::uint64_t seed) {
     mujoco_world w(cfg);
     w.place_rope(random_rope({}, seed));
-    w.advance(0.5);
+    w.advance(0.3);
     return w.centreline();
   };
   CHECK(run(3) == run(3));
