@@ -82,6 +82,10 @@ struct mujoco_world_config {
   std::string solver = "Newton";     ///< MuJoCo solver: Newton, CG or PGS
   std::string integrator = "Euler";  ///< MuJoCo integrator: Euler, implicit or RK4
   std::string cone = "pyramidal";    ///< friction cone: pyramidal or elliptic
+  /// Start each step's solver from the last step's accelerations (MuJoCo's warm start). Off:
+  /// measured 1.2x faster with a grasped rope (Newton then converges in fewer iterations,
+  /// docs/simulation.md, "Speed"), the tests' motions unchanged in outcome.
+  bool warmstart = false;
   /// Contact softness (MuJoCo solref time constant [s]); at least twice the time step.
   double contact_timeconst = 0.008;
   double table_friction = 0.6;    ///< table surface (MuJoCo takes the larger of two geoms')

@@ -118,7 +118,9 @@ inline void arm_mjcf(std::ostringstream& os, const mujoco_arm_config& a, int own
   os << "  <compiler angle=\"radian\" autolimits=\"true\"/>\n";
   os << "  <option timestep=\"" << num(c.timestep) << "\" solver=\"" << c.solver
      << "\" iterations=\"" << c.solver_iterations << "\" integrator=\"" << c.integrator
-     << "\" cone=\"" << c.cone << "\"/>\n";
+     << "\" cone=\"" << c.cone << "\">\n";
+  os << "    <flag warmstart=\"" << (c.warmstart ? "enable" : "disable") << "\"/>\n";
+  os << "  </option>\n";
   // Room for 6 contacts per link (2 with the table, the rest with other links) and 4
   // constraint rows per contact (pyramidal cone, condim 3), plus the welds and arm contacts.
   const int ncon = 6 * n + 100;
