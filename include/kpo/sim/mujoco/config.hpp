@@ -83,8 +83,8 @@ struct mujoco_world_config {
   std::string integrator = "Euler";  ///< MuJoCo integrator: Euler, implicit or RK4
   std::string cone = "pyramidal";    ///< friction cone: pyramidal or elliptic
   /// Start each step's solver from the last step's accelerations (MuJoCo's warm start). Off:
-  /// measured 1.2x faster with a grasped rope (Newton then converges in fewer iterations,
-  /// docs/simulation.md, "Speed"), the tests' motions unchanged in outcome.
+  /// measured 1.2x faster with a grasped rope and both arms moving, no change with the rope
+  /// alone (docs/simulation.md, "Speed"); every mujoco test passes either way.
   bool warmstart = false;
   /// Contact softness (MuJoCo solref time constant [s]); at least twice the time step.
   double contact_timeconst = 0.008;
