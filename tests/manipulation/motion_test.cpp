@@ -4,6 +4,10 @@
 // kinematics through every commanded pose within 1 mm; the command sequences over and under;
 // clearance of the two arms; execution on backends; named errors.
 #include <catch2/catch.hpp>
+#include <algorithm>
+#include <array>
+#include <string>
+#include <vector>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -323,6 +327,138 @@ TEST_CASE("unreachable points are named, by the reach check and by the planner",
   // regression: the planner named the pose after the one it could not reach
   CHECK_THAT(m.failure, Catch::Contains("main arm: command 3 (main move_rope x=1.5000") &&
                             Catch::Contains("at (1.500, 0.200, 0.104) m"));
+}
+
+namespace {
+// The sample-by-sample clearance with no pruning at all: every pair at every sample, in order,
+// the place of the first smallest gap (the later kind's first when both minima are equal).
+kpo::clearance_report brute_force_clearance(const kpo::workcell& cell,
+                                            const std::vector<kpo::motion_action>& actions,
+                                            Eigen::VectorXd qm, Eigen::VectorXd qh) {
+  kpo::clearance_report r;
+  struct place {
+    std::size_t action = 0, sample = 0, i = 0, j = 0;
+  };
+  place first_link, first_hand;
+  const auto measure = [&](std::size_t ai, std::size_t k) {
+    const auto a = kpo::arm_capsules(cell.main.model, qm), b = kpo::arm_capsules(cell.helper.model, qh);
+    for (std::size_t i = 0; i < 8; ++i)
+      for (std::size_t j = 0; j < 8; ++j) {
+        const double g = kpo::segment_distance(a[i].a, a[i].b, b[j].a, b[j].b) - a[i].radius - b[j].radius;
+        const bool hand = i == 7 && j == 7;
+        double& slot = hand ? r.min_hand : r.min_link;
+        if (g < slot) {
+          slot = g;
+          (hand ? first_hand : first_link) = {ai, k, i, j};
+        }
+      }
+  };
+  measure(0, 0);
+  std::size_t order_link = 0, order_hand = 0, order = 0;
+  double seen_link = r.min_link, seen_hand = r.min_hand;
+  for (std::size_t ai = 0; ai < actions.size(); ++ai)
+    if (const auto* t = std::get_if<kpo::joint_trajectory>(&actions[ai].what))
+      for (std::size_t k = 0; k < t->q.size(); ++k) {
+        (actions[ai].arm == kpo::arm_id::main ? qm : qh) = t->q[k];
+        measure(ai, k);
+        ++order;
+        if (r.min_link < seen_link) order_link = order;
+        if (r.min_hand < seen_hand) order_hand = order;
+        seen_link = r.min_link;
+        seen_hand = r.min_hand;
+      }
+  const bool hand = r.min_hand < r.min_link || (r.min_hand == r.min_link && order_hand > order_link);
+  const place& p = hand ? first_hand : first_link;
+  r.action = p.action;
+  r.sample = p.sample;
+  const auto name = [](std::size_t x) { return x == 7 ? std::string("hand") : "link " + std::to_string(x + 1); };
+  r.where = "main " + name(p.i) + " - helper " + name(p.j);
+  return r;
+}
+
+// Random joints of a PA10 within its limits, within `spread` of `q0` in every joint.
+Eigen::VectorXd random_joints(std::mt19937_64& rng, const kpo::pa10& arm, const Eigen::VectorXd& q0,
+                              double spread) {
+  std::uniform_real_distribution<double> u(-spread, spread);
+  Eigen::VectorXd q = q0;
+  for (Eigen::Index j = 0; j < q.size(); ++j)
+    q(j) = std::clamp(q0(j) + u(rng), arm.lower_limits()(j), arm.upper_limits()(j));
+  return q;
+}
+}  // namespace
+
+TEST_CASE("clearance: the pruned check equals the brute-force one on random two-arm trajectories",
+          "[manipulation][clearance]") {
+  // Random joint-space moves of both arms, one at a time, from configurations near the home
+  // joints (far apart) to ones reaching into the middle (overlapping): the smallest link and
+  // hand gaps, where they occur, and the verdict at any margin are those of measuring every
+  // pair at every sample; `comes_below` (the search's cheap test) agrees at any threshold.
+  const kpo::workcell cell = kpo::default_workcell();
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int overlapping = 0, clear = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const double spread = 0.2 + 1.4 * u(rng);
+    std::array<Eigen::VectorXd, 2> q{cell.main.home, cell.helper.home};
+    const Eigen::VectorXd qm0 = q[0], qh0 = q[1];
+    std::vector<kpo::motion_action> actions;
+    const int moves = 1 + static_cast<int>(u(rng) * 5);
+    for (int m = 0; m < moves; ++m) {
+      const std::size_t a = u(rng) < 0.5 ? 0 : 1;
+      const kpo::pa10& arm = a == 0 ? cell.main.model : cell.helper.model;
+      Eigen::VectorXd to = random_joints(rng, arm, a == 0 ? cell.main.home : cell.helper.home, spread);
+      if (u(rng) < 0.6) {  // the hand down somewhere in the middle, where the other may be
+        const Eigen::Vector3d p(0.45 + 0.3 * u(rng), -0.2 + 0.4 * u(rng), 0.3 * u(rng));
+        kpo::srs_ik_options io;
+        io.symmetric_yaw = true;
+        const kpo::srs_ik_result r = arm.solve(kpo::hand_down_pose(p, 3 * u(rng)), q[a], io);
+        if (r.ok()) to = r.q;
+      }
+      kpo::joint_trajectory t;
+      const int n = 2 + static_cast<int>(u(rng) * 120);
+      for (int k = 0; k <= n; ++k) t.q.push_back(q[a] + (to - q[a]) * (static_cast<double>(k) / n));
+      t.time.assign(t.q.size(), 0.0);
+      if (u(rng) < 0.3) actions.push_back({a == 0 ? kpo::arm_id::main : kpo::arm_id::helper, 0, kpo::gripper_action::close});
+      actions.push_back({a == 0 ? kpo::arm_id::main : kpo::arm_id::helper, 0, std::move(t)});
+      q[a] = to;
+    }
+    CAPTURE(trial, spread, moves);
+    const kpo::clearance_report want = brute_force_clearance(cell, actions, qm0, qh0);
+    const kpo::clearance_report got = kpo::check_clearance(cell, actions, qm0, qh0);
+    CHECK(got.min_link == want.min_link);
+    CHECK(got.min_hand == want.min_hand);
+    CHECK(got.action == want.action);
+    CHECK(got.sample == want.sample);
+    CHECK(got.where == want.where);
+    const double g = std::min(want.min_link, want.min_hand);
+    (g < 0 ? overlapping : clear)++;
+    for (const double margin : {-0.1, 0.0, 0.02, 0.05, g - 1e-6, g, g + 1e-6})
+      CHECK(got.ok(margin) == want.ok(margin));
+    // with a stop: the first sample below the bound ends the check, with a gap below it
+    const kpo::clearance_report stopped = kpo::check_clearance(cell, actions, qm0, qh0, {}, g + 0.01);
+    CHECK(std::min(stopped.min_link, stopped.min_hand) < g + 0.01);
+    CHECK(std::min(stopped.min_link, stopped.min_hand) >= g);
+    // the search's test: some gap below t, exactly when the smallest is
+    std::vector<kpo::detail::pose_cache> caches;
+    caches.reserve(actions.size());
+    std::vector<kpo::detail::clearance_run> runs;
+    for (std::size_t ai = 0; ai < actions.size(); ++ai)
+      if (const auto* t = std::get_if<kpo::joint_trajectory>(&actions[ai].what)) {
+        const bool main = actions[ai].arm == kpo::arm_id::main;
+        caches.emplace_back(main ? cell.main.model : cell.helper.model, t->q, kpo::capsule_model{});
+        runs.push_back({main, ai, &caches.back(), 0, t->q.size() - 1});
+      }
+    kpo::detail::posed_arm pm, ph;
+    kpo::detail::pose_arm(cell.main.model, qm0, {}, pm);
+    kpo::detail::pose_arm(cell.helper.model, qh0, {}, ph);
+    const auto rm = kpo::detail::joint_reach(cell.main.model), rh = kpo::detail::joint_reach(cell.helper.model);
+    for (const double t : {g - 0.05, g - 1e-9, g, g + 1e-9, g + 0.003, g + 0.05, g + 0.3})
+      for (const std::size_t hint : {std::size_t{0}, runs.size() / 2, runs.size()})
+        CHECK(kpo::detail::comes_below(rm, rh, pm, ph, runs, t, hint, 7) == (g < t));
+  }
+  INFO("overlapping " << overlapping << ", clear " << clear);
+  CHECK(overlapping >= 10);
+  CHECK(clear >= 10);
 }
 
 TEST_CASE("clearance: the capsule distance and a collision of the two hands", "[manipulation]") {

@@ -8,6 +8,8 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 #include <cstdio>
@@ -159,51 +161,93 @@ template <HeightSource H, GraspRule GR = thesis_grasp_rule, DestinationRule DR =
   const bool under = out.parameters.cross_move.direction == level::lower;
   motion_options quick = opt.motion;  // first without the elbow search (docs/manipulation.md)
   if (under && opt.try_park_points) quick.clearance_search = 0;
+  std::array<std::shared_ptr<const detail::arm_track>, 2> tracks;
   if (!under || !opt.try_park_points)
-    return finish(plan_motion(cell, out.commands, main_q, helper_q, quick, opt.capsules));
+    return finish(detail::plan_motion_with(cell, out.commands, main_q, helper_q, quick, opt.capsules, tracks));
 
-  // Under-crossing: the main arm's motion does not depend on the park point. Plan it alone,
-  // then screen the park points — the lifted strand clear of the hand's trace and of the rope
-  // ahead of it in top view, P clear of the hand trace, the helper able to hold the strand
-  // there (joints nearest its present ones), statically clear of every third sample of the
-  // main arm's whole motion — and plan the passing ones in full: the rule's own first, then
-  // the nearest to H, the largest static gap first among equals.
+  // Under-crossing: the main arm's motion does not depend on the park point. Plan it alone
+  // (once: every later plan of the step reuses its track), then screen the park points — the
+  // lifted strand clear of the hand's trace and of the rope ahead of it in top view, P clear of
+  // the hand trace, the helper able to hold the strand there (joints nearest its present ones),
+  // statically clear of every third sample of the main arm's whole motion — and plan the
+  // passing ones in full: the rule's own first, then the nearest to H, the largest static gap
+  // first among equals.
   std::vector<robot_command> main_only;
   for (const robot_command& c : out.commands)
     if (arm_of(c) == arm_id::main) main_only.push_back(c);
-  const step_motion lone = plan_motion(cell, main_only, main_q, helper_q, quick, opt.capsules);
-  if (!lone.planned()) return finish(plan_motion(cell, out.commands, main_q, helper_q, quick, opt.capsules));
-  std::vector<std::array<capsule, 8>> main_caps;
-  for (const motion_action& a : lone.actions)
-    if (const auto* t = std::get_if<joint_trajectory>(&a.what)) {
-      for (std::size_t k = 0; k < t->q.size(); k += 3)
-        main_caps.push_back(arm_capsules(cell.main.model, t->q[k], opt.capsules));
-      main_caps.push_back(arm_capsules(cell.main.model, t->q.back(), opt.capsules));
+  const step_motion lone =
+      detail::plan_motion_with(cell, main_only, main_q, helper_q, quick, opt.capsules, tracks, true);
+  if (!lone.planned())
+    return finish(detail::plan_motion_with(cell, out.commands, main_q, helper_q, quick, opt.capsules, tracks));
+  const std::shared_ptr<const detail::arm_track> main_track = tracks[0];
+  struct main_sample {
+    const detail::posed_arm* pose;
+    const Eigen::VectorXd* q;
+  };
+  std::vector<main_sample> main_caps;
+  {
+    const detail::arm_motion m{lone.hands[0], main_track};
+    const detail::arm_motion h{lone.hands[1], std::make_shared<detail::arm_track>()};
+    detail::pose_cache& pc = main_track->poses_of(cell.main.model, opt.capsules);
+    for (const detail::action_piece& piece : detail::cut_pieces(main_only, {&m, &h}, quick)) {
+      if (piece.gripper) continue;
+      for (std::size_t k = piece.from; k <= piece.to; k += 3) main_caps.push_back({&pc.at(k), &pc.joints(k)});
+      main_caps.push_back({&pc.at(piece.to), &pc.joints(piece.to)});
     }
+  }
+  const std::array<double, 7> main_reach = detail::joint_reach(cell.main.model);
+  // The smallest gap between the helper standing at qh and the main arm at the samples of
+  // `main_caps`, and the first gap found below the margin if there is one. A sample is skipped
+  // when no capsule of the main arm moved far enough since the last one measured to bring a
+  // pair below the smallest gap so far (`detail::measure_clearance`); the gaps found are those
+  // of measuring every sample.
   const auto static_gap = [&](const Eigen::VectorXd& qh) {
+    constexpr double look_ahead = 0.15, slack = 1e-9;
     const std::array<capsule, 8> ch = arm_capsules(cell.helper.model, qh, opt.capsules);
     double g = std::numeric_limits<double>::infinity();
-    for (const auto& cm : main_caps)
+    const main_sample* ref = nullptr;
+    double low = 0;  // every gap at `ref` is at least this
+    for (const main_sample& s : main_caps) {
+      if (ref) {
+        double dq = 0;
+        for (Eigen::Index j = 0; j < 7; ++j)
+          dq += std::abs((*s.q)(j) - (*ref->q)(j)) * main_reach[static_cast<std::size_t>(j)];
+        if (low - dq > g + slack) continue;
+        double d = 0;
+        for (std::size_t i = 0; i < 8; ++i)
+          d = std::max({d, (s.pose->c[i].a - ref->pose->c[i].a).norm(), (s.pose->c[i].b - ref->pose->c[i].b).norm()});
+        if (low - d > g + slack) continue;
+      }
+      const std::array<capsule, 8>& cm = s.pose->c;
+      ref = &s;
+      low = g + look_ahead;
       for (std::size_t i = 0; i < 8; ++i)
         for (std::size_t j = 0; j < 8; ++j) {
           const double lb = (0.5 * (cm[i].a + cm[i].b - ch[j].a - ch[j].b)).norm() -
                             0.5 * ((cm[i].b - cm[i].a).norm() + (ch[j].b - ch[j].a).norm()) -
                             cm[i].radius - ch[j].radius;
-          if (lb >= g) continue;
-          g = std::min(g, segment_distance(cm[i].a, cm[i].b, ch[j].a, ch[j].b) - cm[i].radius -
-                              ch[j].radius);
+          if (lb >= g) {
+            if (lb < low) low = std::min(low, segment_distance(cm[i].a, cm[i].b, ch[j].a, ch[j].b) -
+                                                  cm[i].radius - ch[j].radius);
+            continue;
+          }
+          const double gp =
+              segment_distance(cm[i].a, cm[i].b, ch[j].a, ch[j].b) - cm[i].radius - ch[j].radius;
+          g = std::min(g, gp);
+          low = std::min(low, gp);
           if (g < opt.motion.min_clearance) return g;
         }
+    }
     return g;
   };
   struct candidate {
-    std::vector<robot_command> commands;
+    command_options commands;  // the commands are made when the candidate is planned
     double aside = 0;
     double gap = 0;
     bool rule = false;
   };
   std::vector<candidate> cands;
-  candidate fallback{{}, 0, -std::numeric_limits<double>::infinity(), false};
+  std::optional<candidate> fallback;
   const rope_point h = helper_grasp_point(out.parameters, present, heights, opt.commands);
   const auto screen = [&](const command_options& co, const strand_park& park, bool rule) {
     if (!park.clear(co) || park.column_clearance < co.column_clearance) return;
@@ -215,9 +259,10 @@ template <HeightSource H, GraspRule GR = thesis_grasp_rule, DestinationRule DR =
     const double g = static_gap(ik.q);
     command_options fixed = co;
     fixed.aside_angle = park.angle;
-    candidate x{cross_commands(out.parameters, present, heights, fixed), co.aside, g, rule};
+    candidate x{fixed, co.aside, g, rule};
     if (g < opt.motion.min_clearance) {
-      if (g > fallback.gap) fallback = std::move(x);  // the clearest reachable one, to report
+      if (g > (fallback ? fallback->gap : -std::numeric_limits<double>::infinity()))
+        fallback = x;  // the clearest reachable one, to report
       return;
     }
     cands.push_back(std::move(x));
@@ -244,8 +289,25 @@ template <HeightSource H, GraspRule GR = thesis_grasp_rule, DestinationRule DR =
   step_motion best;
   best.status = ik_status::unreachable;
   bool any = false;
+  // The first plan's helper track, commands and clearance: the elbow search starts from them.
+  std::shared_ptr<const detail::arm_track> first_helper;
+  std::vector<robot_command> first_cmds;
+  clearance_report first_clearance;
   const auto attempt = [&](const std::vector<robot_command>& cmds, const motion_options& mo) {
-    step_motion m = plan_motion(cell, cmds, main_q, helper_q, mo, opt.capsules);
+    std::array<std::shared_ptr<const detail::arm_track>, 2> tr{main_track, first_helper};
+    detail::motion_hints hints;
+    const bool again = any && cmds == first_cmds;
+    if (again && mo.clearance_search > 0 && first_helper) hints.known = &first_clearance;
+    if (any && best.planned()) {  // only a motion clearer than the best so far matters
+      hints.worse_than = gap(best);
+      hints.closest = &best.clearance;
+    }
+    step_motion m = detail::plan_motion_with(cell, cmds, main_q, helper_q, mo, opt.capsules, tr, false, hints);
+    if (!any) {
+      first_helper = tr[1];
+      first_cmds = cmds;
+      first_clearance = m.clearance;
+    }
     if (!any || gap(m) > gap(best)) {
       out.commands = cmds;
       best = std::move(m);
@@ -253,14 +315,17 @@ template <HeightSource H, GraspRule GR = thesis_grasp_rule, DestinationRule DR =
     }
     return best.ok();
   };
+  const auto commands_of = [&](const candidate& c) {
+    return cross_commands(out.parameters, present, heights, c.commands);
+  };
   const std::size_t n = std::min(cands.size(), opt.max_park_points);
   for (std::size_t i = 0; i < n; ++i)
-    if (attempt(cands[i].commands, quick)) return finish(std::move(best));
+    if (attempt(commands_of(cands[i]), quick)) return finish(std::move(best));
   // None passed the screen: the clearest reachable one (else the rule's own), to report;
   // none kept the margin in full: the first with the elbow search of `plan_motion`.
-  if (n == 0) attempt(fallback.commands.empty() ? out.commands : fallback.commands, quick);
+  if (n == 0) attempt(fallback ? commands_of(*fallback) : out.commands, quick);
   if (opt.motion.clearance_search > 0 && !best.ok())
-    attempt(n > 0 ? cands[0].commands : std::vector<robot_command>(out.commands), opt.motion);
+    attempt(n > 0 ? first_cmds : std::vector<robot_command>(out.commands), opt.motion);
   return finish(std::move(best));
 }
 
