@@ -9,13 +9,16 @@
 //
 // Each case runs with the fast joint-path search and with the reference one (argument 0 / 1,
 // `joint_path_algorithm`), on the same inputs.
-// Counters: median_us (median of one step over the inputs [µs]), p90_us, samples (mean joint
+// Counters: median_us (median of one step over the inputs, wall time [µs]), p90_us, cpu_median_us
+// and cpu_p90_us (the same in the thread's CPU time: on a shared machine the wall time also
+// counts the other processes' time slices), samples (mean joint
 // samples per step, both arms), solves (mean closed-form solves per step), under_pct (share of
 // under-crossings, which plan both arms).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdint>
 #include <variant>
 #include <random>
@@ -93,23 +96,33 @@ void step(benchmark::State& state, kind k) {
   kpo::step_options so;
   so.motion.path.algorithm =
       state.range(0) == 0 ? kpo::joint_path_algorithm::fast : kpo::joint_path_algorithm::reference;
-  std::vector<double> us;
+  std::vector<double> us, cpu;
+  const auto cpu_now = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+  };
   double samples = 0, under = 0, solves = 0;
   std::size_t i = 0;
   for (auto _ : state) {
     const input& in = inputs[i++ % inputs.size()];
     const kpo::frame_heights fh{in.frame.image.view(), cam(), 0.004, 0.004};
+    const double c0 = cpu_now();
     const auto t0 = std::chrono::steady_clock::now();
     const kpo::step_plan sp =
         kpo::plan_step_motion(in.pl, 1, in.present, fh, cell, cell.main.home, cell.helper.home, so);
     benchmark::DoNotOptimize(sp);
     us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    cpu.push_back(cpu_now() - c0);
     for (const auto& a : sp.motion.actions)
       if (const auto* t = std::get_if<kpo::joint_trajectory>(&a.what)) samples += static_cast<double>(t->q.size());
     for (const auto& p : sp.motion.paths) solves += static_cast<double>(p.exact_solves);
     under += sp.parameters.cross_move.direction == kpo::level::lower;
   }
   std::sort(us.begin(), us.end());
+  std::sort(cpu.begin(), cpu.end());
+  state.counters["cpu_median_us"] = cpu[cpu.size() / 2];
+  state.counters["cpu_p90_us"] = cpu[cpu.size() * 9 / 10];
   state.counters["median_us"] = us[us.size() / 2];
   state.counters["p90_us"] = us[us.size() * 9 / 10];
   state.counters["samples"] = samples / static_cast<double>(us.size());
