@@ -10,7 +10,7 @@
 // 99 % of the frames are exact and none crashed (an exception other than kpo::invalid_input).
 // The default smoke run (CTest) exits 0 when no frame is misread (a wrong P-data) and none
 // crashed; rejections are printed and counted but allowed there, because the front end still
-// rejects some steep frames (docs/vision.md#rgbd: 487 of 500; frame 5 of the smoke run is one).
+// rejects some steep frames (docs/vision.md#rgbd records how many).
 //
 //   example_24_rgbd_acceptance [N] [first-seed] [DIR]   (default 6, 2 under ASan;
 //                          docs/vision.md records N = 500). With DIR, the first frame's
@@ -25,6 +25,7 @@
 #include <kpo/io/png.hpp>
 #include <kpo/io/rgbd_camera_json.hpp>
 #include <fstream>
+#include <cstdio>
 #include <cstring>
 #include <kpo/kpo.hpp>
 #include <kpo/sim/rgbd_renderer.hpp>
@@ -142,38 +143,17 @@ int main(int argc, char** argv) {
   kpo::pipeline_workspace pws;
   for (int i = 0; i < n; ++i) {
     const unsigned seed = first + static_cast<unsigned>(i);
-    kpo::random_engine rng(kpo::splitmix64(seed + 0x1234u));
-    const double tilt = rng.uniform(0, 35) * deg, dist = rng.uniform(0.5, 1.2);
-    const double az = rng.uniform(0, 2 * std::numbers::pi);
-    kpo::rgbd_render_config look;
-    look.depth_noise = rng.uniform(0.001, 0.003);
-    look.missing = 0.02;
-    kpo::pinhole_intrinsics k;
-    k.fx = 615 * rng.uniform(0.95, 1.05);
-    k.fy = k.fx * rng.uniform(0.99, 1.01);
-    k.cx = 319.5 + rng.uniform(-6, 6);
-    k.cy = 239.5 + rng.uniform(-6, 6);
-    k.k1 = rng.uniform(-0.1, 0.1);
-    k.k2 = rng.uniform(-0.05, 0.05);
-    k.p1 = rng.uniform(-0.002, 0.002);
-    k.p2 = rng.uniform(-0.002, 0.002);
-    const Eigen::Vector3d eye(dist * std::sin(tilt) * std::cos(az),
-                              dist * std::sin(tilt) * std::sin(az), dist * std::cos(tilt));
     const auto format = i % 2 == 0 ? kpo::depth_format::uint16 : kpo::depth_format::float32;
-    const kpo::pinhole_camera truth(k, kpo::pinhole_camera::look_at(eye, Eigen::Vector3d::Zero()),
-                                    format);
-    // The camera file: the mount drifted by up to 1° and 5 mm.
-    Eigen::Isometry3d drift = Eigen::Isometry3d::Identity();
-    const Eigen::Vector3d axis =
-        Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)).normalized();
-    drift.linear() = Eigen::AngleAxisd(rng.uniform(0, 1) * deg, axis).toRotationMatrix();
-    drift.translation() = Eigen::Vector3d(0, 0, rng.uniform(-0.005, 0.005));
-    const kpo::pinhole_camera nominal(k, drift * truth.pose(), format);
-    const kpo::table_grid grid =
-        kpo::rgbd_work_area(truth, Eigen::Vector2d::Zero(), 4.0 / 3.0, 0.5, 0.001);
+    const kpo::rgbd_acceptance_frame setup = kpo::rgbd_acceptance_setup(seed, format);
+    const kpo::pinhole_camera& truth = setup.truth;
+    const kpo::pinhole_camera& nominal = setup.nominal;
+    const kpo::rgbd_render_config& look = setup.look;
+    const kpo::table_grid& grid = setup.grid;
     kpo::rope_generator_config cfg;
-    cfg.crossings = static_cast<int>(seed % 6);
-    cfg.rope_radius = rng.uniform(0.005, 0.008);
+    cfg.crossings = setup.crossings;
+    cfg.rope_radius = setup.rope_radius;
+    const double tilt = std::acos(std::clamp(-truth.pose().linear().col(2).z(), -1.0, 1.0));
+    const double dist = truth.pose().translation().norm();
     const auto g = kpo::try_generate_rope(grid.cam, grid.width, grid.height, cfg, seed);
     if (!g) {
       ++not_generated;
@@ -191,6 +171,17 @@ int main(int argc, char** argv) {
       if (const char* e = std::getenv("KPO_RGBD_FILL")) ro.fill_fraction = std::atof(e);
       // KPO_RGBD_FLANK overrides rgbd_options::flank_incidence (degrees).
       if (const char* e = std::getenv("KPO_RGBD_FLANK")) ro.flank_incidence = std::atof(e) * deg;
+      // KPO_RGBD_ALONG: bit 0 continues hidden strands along their direction (step 5 d), bit 1
+      // along the viewing direction (step 5 c); 2 is the fill before step d, 3 the default.
+      if (const char* e = std::getenv("KPO_RGBD_ALONG")) {
+        ro.continue_along_strands = (std::atoi(e) & 1) != 0;
+        ro.continue_along_view = (std::atoi(e) & 2) != 0;
+      }
+      // KPO_RGBD_HIDDEN="run min_run gap offset radius rise towards" (how they were chosen).
+      if (const char* e = std::getenv("KPO_RGBD_HIDDEN"))
+        std::sscanf(e, "%lf %lf %lf %lf %lf %lf %lf", &ro.hidden_run, &ro.hidden_min_run,
+                    &ro.hidden_gap, &ro.hidden_offset, &ro.hidden_radius, &ro.hidden_rise,
+                    &ro.hidden_towards);
       const kpo::rgbd_result r = kpo::rgbd_to_frame(f.view(), nominal, grid, ro, ws);
       t_front.push_back(cpu_seconds() - t0);
       if (argc > 3 && i == 0) write_pictures(argv[3], f, r);

@@ -298,3 +298,33 @@ TEST_CASE("no-data cells behind strands seen from 30-35 degrees get the table's 
           g->truth_pdata);
   }
 }
+
+// A lower strand hidden in the occlusion shadow of a crossing's upper strand, at a slant to the
+// viewing direction: step 5 c (the colour of what lies beyond, away from the camera) missed it,
+// cut the strand and filled the wedge beside it, and these frames of the acceptance count
+// (example 24) were rejected ("3 branches meet there", "separate blobs"). Step 5 d continues
+// the strand piece that re-emerges beyond the shadow along its own direction to the upper
+// strand. Frames 1042 (34.6°, 4 crossings) and 1439 (34.0°, 5 crossings).
+TEST_CASE("a lower strand hidden under a slanted crossing is continued along its direction",
+          "[vision][rgbd][render][regression]") {
+  kpo::rgbd_workspace ws;
+  for (const unsigned seed : {1042u, 1439u}) {
+    const kpo::rgbd_acceptance_frame a = kpo::rgbd_acceptance_setup(seed, kpo::depth_format::uint16);
+    kpo::rope_generator_config cfg;
+    cfg.crossings = a.crossings;
+    cfg.rope_radius = a.rope_radius;
+    const auto g = kpo::try_generate_rope(a.grid.cam, a.grid.width, a.grid.height, cfg, seed);
+    REQUIRE(g);
+    const kpo::rgbd_rendered f = kpo::rgbd_renderer(a.truth, a.look, &ws.rays).render(g->centreline, 99 + seed);
+    kpo::pipeline_options opt;
+    opt.start = g->truth_kdata.points.front().table;
+    CAPTURE(seed);
+    kpo::rgbd_options before;
+    before.continue_along_strands = false;
+    const kpo::rgbd_result r0 = kpo::rgbd_to_frame(f.view(), a.nominal, a.grid, before, ws);
+    CHECK_THROWS_AS(kpo::extract_kdata(r0.top_down.view(), a.grid.cam, opt), kpo::invalid_image);
+    const kpo::rgbd_result r = kpo::rgbd_to_frame(f.view(), a.nominal, a.grid, {}, ws);
+    CHECK(kpo::kdata_to_pdata(kpo::extract_kdata(r.top_down.view(), a.grid.cam, opt)) ==
+          g->truth_pdata);
+  }
+}

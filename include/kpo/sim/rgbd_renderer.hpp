@@ -421,4 +421,54 @@ template <class = void>
   return g;
 }
 
+/// One frame of the RGB-D acceptance count (example 24, docs/vision.md#rgbd), drawn from its
+/// seed: the true camera (tilted 0–35° from vertical at 0.5–1.2 m, random azimuth, intrinsics
+/// and Brown–Conrady distortion), the camera file handed to the front end (the mount drifted by
+/// up to 1° and 5 mm), the sensor (depth noise 1–3 mm at 1 m, 2 % missing), the grid the rope
+/// is generated in, and the rope's crossings (seed mod 6) and radius (5–8 mm). The example, its
+/// regression tests and the debugging tools share this one definition.
+struct rgbd_acceptance_frame {
+  pinhole_camera truth;
+  pinhole_camera nominal;
+  rgbd_render_config look;
+  table_grid grid;
+  int crossings = 0;
+  double rope_radius = 0;
+};
+
+/// The acceptance frame of `seed` with depth in `format` (the count alternates them).
+template <class = void>
+[[nodiscard]] inline rgbd_acceptance_frame rgbd_acceptance_setup(unsigned seed,
+                                                                 depth_format format) {
+  constexpr double deg = std::numbers::pi / 180;
+  random_engine rng(splitmix64(seed + 0x1234u));
+  const double tilt = rng.uniform(0, 35) * deg, dist = rng.uniform(0.5, 1.2);
+  const double az = rng.uniform(0, 2 * std::numbers::pi);
+  rgbd_render_config look;
+  look.depth_noise = rng.uniform(0.001, 0.003);
+  look.missing = 0.02;
+  pinhole_intrinsics k;
+  k.fx = 615 * rng.uniform(0.95, 1.05);
+  k.fy = k.fx * rng.uniform(0.99, 1.01);
+  k.cx = 319.5 + rng.uniform(-6, 6);
+  k.cy = 239.5 + rng.uniform(-6, 6);
+  k.k1 = rng.uniform(-0.1, 0.1);
+  k.k2 = rng.uniform(-0.05, 0.05);
+  k.p1 = rng.uniform(-0.002, 0.002);
+  k.p2 = rng.uniform(-0.002, 0.002);
+  const Eigen::Vector3d eye(dist * std::sin(tilt) * std::cos(az),
+                            dist * std::sin(tilt) * std::sin(az), dist * std::cos(tilt));
+  const pinhole_camera truth(k, pinhole_camera::look_at(eye, Eigen::Vector3d::Zero()), format);
+  Eigen::Isometry3d drift = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d axis =
+      Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)).normalized();
+  drift.linear() = Eigen::AngleAxisd(rng.uniform(0, 1) * deg, axis).toRotationMatrix();
+  drift.translation() = Eigen::Vector3d(0, 0, rng.uniform(-0.005, 0.005));
+  const pinhole_camera nominal(k, drift * truth.pose(), format);
+  const table_grid grid = rgbd_work_area(truth, Eigen::Vector2d::Zero(), 4.0 / 3.0, 0.5, 0.001);
+  const int crossings = static_cast<int>(seed % 6);
+  const double radius = rng.uniform(0.005, 0.008);
+  return {truth, nominal, look, grid, crossings, radius};
+}
+
 }  // namespace kpo

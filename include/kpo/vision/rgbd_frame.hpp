@@ -168,6 +168,26 @@ struct rgbd_options {
   /// (chosen on frames 1000–1499 over 75°, the simulated sensor's own limit, which widened the
   /// upper strands of crossings into their shadows).
   double flank_incidence = 90 * 3.14159265358979323846 / 180;
+  /// Step 5 d: a strand hidden in an occlusion shadow is continued along its own direction
+  /// through the undecided cells (`detail::continue_hidden_strands`); false: only step c.
+  bool continue_along_strands = true;
+  /// Step 5 c: an undecided cell takes the colour of the first cell with data beyond it, away
+  /// from the camera (false: the table's, unless step d paints it).
+  bool continue_along_view = true;
+  /// Step 5 d's parameters, in rope widths (w = 2 r, r from the median height), chosen on
+  /// frames 1000–1499 of example 24: a strand piece gives a direction where three parallel lines
+  /// 2·`hidden_offset` w apart run through it for at least `hidden_min_run` w (counted up to
+  /// `hidden_run` w; the longest wins); it is continued over at most `hidden_gap` w of
+  /// undecided cells to rope standing at least `hidden_rise` r higher than the piece, painting
+  /// the undecided cells within `hidden_radius` w of the line. `hidden_towards`: the least
+  /// cosine between the line and the way to the camera (a shadow lies away from it).
+  double hidden_run = 6.0;
+  double hidden_min_run = 1.5;
+  double hidden_gap = 4.0;
+  double hidden_offset = 0.2;
+  double hidden_radius = 0.5;
+  double hidden_rise = 0.0;
+  double hidden_towards = 0.05;
   /// Optional: pixels (255) left out of the plane fit, e.g. a known rope mask. Empty: none.
   view_u8 exclude;
 };
@@ -211,6 +231,131 @@ inline float depth_metres(const rgbd_view& f, const pinhole_camera& cam, int u, 
 }  // namespace detail
 
 namespace detail {
+
+// Step 5 d of `rgbd_to_frame`: a strand hidden in an occlusion shadow, continued along its own
+// direction. A strand piece that ends at the far border of a shadow (its cells toward the camera
+// are undecided) is followed back along its axis through the undecided cells; where that line
+// meets rope standing higher than the piece (the strand that casts the shadow), the strand passes
+// under it, and the undecided cells within half a rope width of the line take the piece's colour.
+// state: 0 data, 1 table, 2 undecided, 3 table hole, 4 rope hole, 5 far flank; cells painted
+// here become 6.
+template <class = void>
+void continue_hidden_strands(rgbd_result& res, const table_grid& grid,
+                             std::vector<std::uint8_t>& state, std::uint16_t rope_level,
+                             const Eigen::Vector2d& eye, double r_est, const rgbd_options& o) {
+  const int gw = grid.width, gh = grid.height;
+  std::uint8_t* rgb = res.top_down.rgb.data();
+  const std::uint16_t* hv = res.top_down.height.data();
+  const double s = grid.cam.meters_per_pixel();
+  const double w = std::max(2.0, 2 * r_est / s);  // the rope width in cells
+  const int run_cap = static_cast<int>(std::ceil(o.hidden_run * w));
+  const int gap_max = static_cast<int>(std::ceil(o.hidden_gap * w));
+  const double off = o.hidden_offset * w, rad = o.hidden_radius * w;
+  const double rise = grid.cam.height_value(o.hidden_rise * r_est);
+  const auto idx = [gw](long x, long y) {
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(gw) + static_cast<std::size_t>(x);
+  };
+  const auto inside = [gw, gh](long x, long y) { return x >= 0 && y >= 0 && x < gw && y < gh; };
+  const auto rope = [&](long x, long y) {
+    if (!inside(x, y)) return false;
+    const std::size_t j = idx(x, y);
+    return (state[j] == 0 && hv[j] > rope_level) || state[j] == 4;
+  };
+  const auto hidden = [&](long x, long y) {
+    if (!inside(x, y)) return false;
+    const std::uint8_t st = state[idx(x, y)];
+    return st == 2 || st == 5 || st == 6;
+  };
+  constexpr int n_dir = 32;
+  std::array<Eigen::Vector2d, n_dir> step;
+  for (int k = 0; k < n_dir; ++k) {
+    const double a = 2 * 3.14159265358979323846 * k / n_dir;
+    const Eigen::Vector2d e(std::cos(a), std::sin(a));
+    step[static_cast<std::size_t>(k)] = e / std::max(std::abs(e.x()), std::abs(e.y()));
+  }
+  // How far a line from p runs through rope going by -st: cells, from the first rope cell within
+  // 2 steps.
+  const auto run = [&](Eigen::Vector2d p, const Eigen::Vector2d& st) {
+    int n = 0, k = 0;
+    for (; k < 3 && n == 0; ++k, p -= st)
+      if (rope(std::lround(p.x()), std::lround(p.y()))) n = 1;
+    if (n == 0) return 0;
+    for (; n < run_cap; ++n) {
+      if (!rope(std::lround(p.x()), std::lround(p.y()))) break;
+      p -= st;
+    }
+    return n;
+  };
+  std::vector<std::uint16_t> hs;
+  for (int y = 0; y < gh; ++y)
+    for (int x = 0; x < gw; ++x) {
+      if (!rope(x, y)) continue;
+      bool border = false;
+      for (int dy = -1; dy <= 1 && !border; ++dy)
+        for (int dx = -1; dx <= 1 && !border; ++dx) border = hidden(x + dx, y + dy);
+      if (!border) continue;
+      const Eigen::Vector2d h(x, y);
+      const Eigen::Vector2d to_eye = (eye - h).normalized();
+      int best = -1, best_run = 0, best_gap = 0;
+      for (int k = 0; k < n_dir; ++k) {
+        const Eigen::Vector2d& st = step[static_cast<std::size_t>(k)];
+        const double len = st.norm();
+        if (st.dot(to_eye) < o.hidden_towards * len) continue;
+        // the gap: undecided cells only, then rope
+        Eigen::Vector2d p = h;
+        int g = 0;
+        long ex = 0, ey = 0;
+        bool hit = false;
+        for (; g * len <= gap_max; ++g) {
+          p += st;
+          ex = std::lround(p.x()), ey = std::lround(p.y());
+          if (!hidden(ex, ey)) {
+            hit = rope(ex, ey);
+            break;
+          }
+        }
+        if (!hit || g == 0) continue;
+        const Eigen::Vector2d n(-st.y() / len, st.x() / len);
+        int r = run(h, st);
+        if (off > 0) r = std::min({r, run(h + off * n, st), run(h - off * n, st)});
+        if (r * len < o.hidden_min_run * w) continue;
+        // higher than the piece: the strand casting the shadow
+        hs.clear();
+        Eigen::Vector2d q = h;
+        for (int m = 0; m < r && m < static_cast<int>(w); ++m, q -= st) {
+          const std::size_t j = idx(std::lround(q.x()), std::lround(q.y()));
+          if (hv[j] > 0) hs.push_back(hv[j]);
+        }
+        std::uint16_t top = 0;
+        q = Eigen::Vector2d(static_cast<double>(ex), static_cast<double>(ey));
+        for (int m = 0; m < 3 && rope(std::lround(q.x()), std::lround(q.y())); ++m, q += st)
+          top = std::max(top, hv[idx(std::lround(q.x()), std::lround(q.y()))]);
+        if (hs.empty()) continue;
+        std::nth_element(hs.begin(), hs.begin() + static_cast<std::ptrdiff_t>(hs.size() / 2), hs.end());
+        if (static_cast<double>(top) < static_cast<double>(hs[hs.size() / 2]) + rise) continue;
+        if (r > best_run || (r == best_run && g < best_gap)) best = k, best_run = r, best_gap = g;
+      }
+      if (best < 0) continue;
+      const Eigen::Vector2d& st = step[static_cast<std::size_t>(best)];
+      const std::uint8_t* col = rgb + 3 * idx(x, y);
+      const int ri = static_cast<int>(std::ceil(rad));
+      Eigen::Vector2d p = h;
+      for (int g = 0; g < best_gap; ++g) {
+        p += st;
+        const long cx = std::lround(p.x()), cy = std::lround(p.y());
+        for (long yy = cy - ri; yy <= cy + ri; ++yy)
+          for (long xx = cx - ri; xx <= cx + ri; ++xx) {
+            const double ddx = static_cast<double>(xx) - p.x(), ddy = static_cast<double>(yy) - p.y();
+            if (ddx * ddx + ddy * ddy > rad * rad) continue;
+            if (!hidden(xx, yy)) continue;
+            const std::size_t j = idx(xx, yy);
+            if (state[j] == 6) continue;
+            state[j] = 6;
+            rgb[3 * j] = col[0], rgb[3 * j + 1] = col[1], rgb[3 * j + 2] = col[2];
+          }
+      }
+    }
+}
 
 // Step 5 of `rgbd_to_frame`: the colour of the grid cells nothing was splatted on.
 //  a. Small holes (at least 5 of the 8 neighbours have data): the mean colour of the neighbours
@@ -275,7 +420,7 @@ void fill_no_data(rgbd_result& res, const pinhole_camera& cam,
                                    static_cast<std::uint8_t>(acc[1] / cnt),
                                    static_cast<std::uint8_t>(acc[2] / cnt)};
         paint(i, c);
-        state[i] = 3;
+        state[i] = rope ? 4 : 3;
         continue;
       }
       // b. the ray test
@@ -300,7 +445,7 @@ void fill_no_data(rgbd_result& res, const pinhole_camera& cam,
   for (int y = 0; y < gh; ++y)
     for (int x = 0; x < gw; ++x) {
       const std::size_t i = idx(x, y);
-      if (state[i] == 0 || state[i] == 3) continue;
+      if (state[i] == 0 || state[i] >= 3) continue;
       const std::uint8_t* col = table;
       if (state[i] == 2) {
         Eigen::Vector2d d = Eigen::Vector2d(x, y) - eye;
@@ -320,20 +465,23 @@ void fill_no_data(rgbd_result& res, const pinhole_camera& cam,
             const long qx = std::lround(q.x()), qy = std::lround(q.y());
             if (qx < 0 || qy < 0 || qx >= gw || qy >= gh) break;
             const std::size_t j = idx(static_cast<int>(qx), static_cast<int>(qy));
-            if (state[j] == 1 || ((state[j] == 0 || state[j] == 3) && hv[j] <= rope_level)) break;
+            if (state[j] == 1 ||
+                ((state[j] == 0 || state[j] == 3 || state[j] == 4) && hv[j] <= rope_level))
+              break;
             if (state[j] == 0 && hv[j] > rope_level) {
               col = rgb + 3 * j;
               break;
             }
           }
+          if (col != table) state[i] = 5;  // continued over its far flank
           q = Eigen::Vector2d(x, y);
-          for (int k = 0; col == table && k < max_steps; ++k) {
+          for (int k = 0; o.continue_along_view && col == table && k < max_steps; ++k) {
             q += d;
             const long qx = std::lround(q.x()), qy = std::lround(q.y());
             if (qx < 0 || qy < 0 || qx >= gw || qy >= gh) break;
             const std::size_t j = idx(static_cast<int>(qx), static_cast<int>(qy));
             if (state[j] == 1) break;
-            if (state[j] == 0 || state[j] == 3) {
+            if (state[j] == 0 || state[j] == 3 || state[j] == 4) {
               col = rgb + 3 * j;
               break;
             }
@@ -342,6 +490,7 @@ void fill_no_data(rgbd_result& res, const pinhole_camera& cam,
       }
       paint(i, col);
     }
+  if (o.continue_along_strands) continue_hidden_strands(res, grid, state, rope_level, eye, r_est, o);
 }
 
 }  // namespace detail
