@@ -98,10 +98,22 @@ TEST_CASE("Random demonstrations: every step is the move it was built as",
           "[sim][demonstration][property]") {
   const kpo::demonstration_options o;
   int kinds[4] = {0, 0, 0, 0};
-  for (std::uint32_t seed = 0; seed < 18; ++seed) {
+  // Eighteen demonstrations, seed i of 1 + i mod 6 steps. The generator may find no room for six
+  // steps (docs/planning.md#known-limits): such a seed is skipped and replaced by the next one,
+  // as in example_31_planning_acceptance; shorter demonstrations must always be found.
+  int made = 0;
+  for (std::uint32_t seed = 0; made < 18 && seed < 60; ++seed) {
     const int steps = 1 + static_cast<int>(seed % 6);
     CAPTURE(seed, steps);
-    const kpo::demonstration d = kpo::random_demonstration(steps, o, seed);
+    kpo::demonstration d;
+    try {
+      d = kpo::random_demonstration(steps, o, seed);
+    } catch (const kpo::invalid_input& e) {
+      if (steps < 6) throw;
+      CHECK_THAT(e.what(), Catch::Contains("fits the table"));
+      continue;
+    }
+    ++made;
     int topological = 0;
     for (const auto& s : d.steps) {
       ++kinds[static_cast<int>(s.kind)];
@@ -110,6 +122,7 @@ TEST_CASE("Random demonstrations: every step is the move it was built as",
     CHECK(topological == steps);
     check_demonstration(d, o.cam);
   }
+  REQUIRE(made == 18);
   // The sample exercises every kind of step.
   CHECK(kinds[static_cast<int>(kpo::demo_step_kind::cross)] > 0);
   CHECK(kinds[static_cast<int>(kpo::demo_step_kind::r1)] > 0);

@@ -1,10 +1,17 @@
-// Random rope generator: requested crossings, transversal and separated crossings, ends away
-// from other strands, lifted upper strands, and ground truth cross-checked two ways.
+// The one random rope generator: requested crossings, transversal and separated crossings, ends
+// away from other strands, lifted upper strands, and ground truth cross-checked two ways; its
+// crossing-free ropes of a given length (both curvature policies, and the MuJoCo world's).
 #include "kpo/sim/rope_generator.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
+#include <span>
+#include <vector>
+
+#include "kpo/core/random.hpp"
+#include "kpo/geometry/polyline.hpp"
+#include "kpo/sim/mujoco/random_rope.hpp"
 
 #include "kpo/geometry/centreline.hpp"
 #include "kpo/geometry/kdata_to_pdata.hpp"
@@ -255,4 +262,130 @@ TEST_CASE("bad generator settings name the field", "[sim][generator][error]") {
   CHECK_FALSE(kpo::try_generate_rope(cam, 200, 150, c, 1).has_value());
   CHECK_THROWS_WITH(kpo::generate_rope(cam, 200, 150, c, 1),
                     Contains("12 crossings") && Contains("200x150"));
+}
+
+// The one rope walk's crossing-free ropes (the starts of demonstrations and of the MuJoCo world).
+namespace {
+
+struct free_rope_case {
+  double length;
+  bool arcs;  // arc_shape, else wandering_curvature
+};
+
+// Every property `try_crossing_free_rope` promises, from the points alone.
+void check_free_rope(const std::vector<Eigen::Vector2d>& p, const kpo::rope_generator_config& c,
+                     const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double length) {
+  REQUIRE(p.size() >= 9);
+  const double step = length / static_cast<double>(p.size() - 1);
+  double total = 0;
+  for (std::size_t i = 0; i + 1 < p.size(); ++i) {
+    const double d = (p[i + 1] - p[i]).norm();
+    REQUIRE(d == Approx(step).epsilon(1e-9));
+    total += d;
+  }
+  CHECK(total == Approx(length).epsilon(1e-9));
+  for (const auto& q : p) {
+    REQUIRE(q.x() >= lo.x() - 1e-12);
+    REQUIRE(q.y() >= lo.y() - 1e-12);
+    REQUIRE(q.x() <= hi.x() + 1e-12);
+    REQUIRE(q.y() <= hi.y() + 1e-12);
+  }
+  CHECK(kpo::self_crossings(std::span<const Eigen::Vector2d>(p)).empty());
+  // Bends within 1/min_bend_radius: the turn between consecutive chords.
+  const double w = 2 * c.rope_radius, kmax = 1 / (c.min_bend_radius * w);
+  for (std::size_t i = 1; i + 1 < p.size(); ++i) {
+    const Eigen::Vector2d a = p[i] - p[i - 1], b = p[i + 1] - p[i];
+    const double turn = std::atan2(std::abs(kpo::cross2(a, b)), a.dot(b));
+    REQUIRE(turn <= kmax * step * (1 + 1e-9));
+  }
+  // Strands apart: points farther apart along the rope than π/2 · clearance keep the clearance.
+  const double clear = c.strand_clearance * w;
+  const auto near = static_cast<std::size_t>(std::ceil(std::numbers::pi / 2 * clear / step));
+  std::size_t close = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + near + 1; j < p.size(); ++j) close += (p[i] - p[j]).norm() < clear;
+  CHECK(close == 0);
+}
+
+}  // namespace
+
+TEST_CASE("the rope walk's crossing-free ropes keep length, region, bends and clearance",
+          "[sim][generator][property]") {
+  const free_rope_case k = GENERATE(free_rope_case{0.8, false}, free_rope_case{1.6, false},
+                                    free_rope_case{0.8, true}, free_rope_case{1.6, true});
+  const std::uint64_t seed = GENERATE(1u, 2u, 3u, 4u);
+  CAPTURE(k.length, k.arcs, seed);
+  kpo::rope_generator_config c;
+  c.strand_clearance = 2.5;
+  c.end_clearance = 2.5;
+  c.min_bend_radius = 1.25;
+  c.max_attempts = 200;
+  const Eigen::Vector2d lo(0.0, -0.7), hi(0.9, 0.0);
+  kpo::random_engine rng(seed);
+  kpo::arc_shape shape;
+  const auto p = k.arcs ? kpo::try_crossing_free_rope(c, lo, hi, k.length, shape, rng)
+                        : kpo::try_crossing_free_rope(c, lo, hi, k.length,
+                                                      kpo::wandering_curvature::of(c), rng);
+  REQUIRE(p.has_value());
+  check_free_rope(*p, c, lo, hi, k.length);
+  // Deterministic in the engine's state, and another seed gives another rope.
+  kpo::random_engine again(seed), other(seed + 100);
+  const auto q = k.arcs ? kpo::try_crossing_free_rope(c, lo, hi, k.length, shape, again)
+                        : kpo::try_crossing_free_rope(c, lo, hi, k.length,
+                                                      kpo::wandering_curvature::of(c), again);
+  const auto r = k.arcs ? kpo::try_crossing_free_rope(c, lo, hi, k.length, shape, other)
+                        : kpo::try_crossing_free_rope(c, lo, hi, k.length,
+                                                      kpo::wandering_curvature::of(c), other);
+  CHECK(q == p);
+  REQUIRE(r.has_value());
+  CHECK_FALSE(*r == *p);
+}
+
+TEST_CASE("crossing-free ropes: a rope that cannot fit gives nothing, bad input is named",
+          "[sim][generator][error]") {
+  kpo::rope_generator_config c;
+  c.max_attempts = 5;
+  kpo::random_engine rng(1);
+  const Eigen::Vector2d lo(0, 0), hi(0.1, 0.1);
+  // 5 m of 8 mm rope with 16 mm clearance cannot lie in 10 cm x 10 cm.
+  CHECK_FALSE(kpo::try_crossing_free_rope(c, lo, hi, 5.0, kpo::arc_shape{}, rng).has_value());
+  CHECK_FALSE(kpo::try_crossing_free_rope(c, lo, hi, 5.0, kpo::wandering_curvature::of(c), rng)
+                  .has_value());
+  CHECK_THROWS_WITH(kpo::try_crossing_free_rope(c, lo, hi, -1.0, kpo::arc_shape{}, rng),
+                    Contains("length"));
+  CHECK_THROWS_WITH(kpo::try_crossing_free_rope(c, lo, Eigen::Vector2d(0.01, 0.1), 0.5,
+                                                kpo::arc_shape{}, rng),
+                    Contains("box"));
+  c.rope_radius = 0;
+  CHECK_THROWS_WITH(kpo::try_crossing_free_rope(c, lo, hi, 0.5, kpo::arc_shape{}, rng),
+                    Contains("rope_radius"));
+}
+
+TEST_CASE("the MuJoCo world's random rope is the rope walk's, at the world's scale",
+          "[sim][generator][property]") {
+  const kpo::random_rope_config c;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    CAPTURE(seed);
+    const std::vector<Eigen::Vector3d> p = kpo::random_rope(c, seed);
+    std::vector<Eigen::Vector2d> xy;
+    for (const auto& q : p) {
+      CHECK(q.z() == Approx(c.radius + c.drop_height));
+      xy.push_back(q.head<2>());
+    }
+    kpo::rope_generator_config g;
+    g.rope_radius = c.radius;
+    g.strand_clearance = c.clearance / (2 * c.radius);
+    g.min_bend_radius = c.min_bend_radius / (2 * c.radius);
+    const Eigen::Vector2d inset = Eigen::Vector2d::Constant(c.radius);
+    check_free_rope(xy, g, c.area_min + inset, c.area_max - inset, c.length);
+    CHECK((xy[1] - xy[0]).norm() <= c.spacing * (1 + 1e-9));
+    CHECK(kpo::random_rope(c, seed) == p);
+    CHECK_FALSE(kpo::random_rope(c, seed + 10) == p);
+  }
+  kpo::random_rope_config bad = c;
+  bad.min_bend_radius = 0.005;
+  CHECK_THROWS_WITH(kpo::random_rope(bad, 1), Contains("random_rope_config.min_bend_radius"));
+  bad = c;
+  bad.clearance = c.radius;
+  CHECK_THROWS_WITH(kpo::random_rope(bad, 1), Contains("random_rope_config.clearance"));
 }

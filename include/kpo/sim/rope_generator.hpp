@@ -1,7 +1,14 @@
 /// @file
-/// Random rope layouts with exact ground truth: smooth 3-D centrelines on the table with a
-/// requested number of transversal crossings, the upper strand lifted over the lower one, and
-/// their K-data and P-data (docs/vision-data.md#kdata-to-pdata) from the geometry.
+/// The library's one source of random rope centrelines (docs/vision-data.md#synthetic-ropes):
+/// a curvature-controlled walk (`detail::synth::rope_walk`) with a pluggable curvature policy
+/// and a region to stay in. Two policies: `wandering_curvature` (an Ornstein–Uhlenbeck
+/// curvature, steered away from the region's walls and from earlier strands) and `arc_shape`
+/// (a J, U, C or S of a few arcs, or a hairpin, placed whole in the region). On it:
+/// `generate_rope` — smooth 3-D centrelines with a requested number of transversal crossings,
+/// the upper strand lifted over the lower one, and their K-data and P-data
+/// (docs/vision-data.md#kdata-to-pdata) from the geometry — and `try_crossing_free_rope`, the
+/// crossing-free ropes of a given length that start demonstrations (`sim/demonstration.hpp`)
+/// and the MuJoCo world (`sim/mujoco/random_rope.hpp`).
 #pragma once
 
 #include <Eigen/Core>
@@ -14,6 +21,7 @@
 #include <numbers>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "kpo/core/assert.hpp"
@@ -72,6 +80,88 @@ struct rope_generator_config {
   int max_attempts = 400;  ///< restarts before giving up
 };
 
+/// Curvature policy of the rope walk (`generate_rope`, `try_crossing_free_rope`): curvature an
+/// Ornstein–Uhlenbeck process of correlation length `correlation` (metres) and stationary
+/// standard deviation `spread`·κ_max, clamped to κ_max = 1/min_bend_radius. Steered: the walk
+/// turns away from the region's walls and from earlier strands, backing up when it must.
+struct wandering_curvature {
+  static constexpr bool steered = true;
+  double correlation = 0.032;  ///< metres
+  double spread = 0.6;         ///< stationary std of curvature / max curvature
+
+  /// The policy of a generator configuration (its `curvature_*` fields).
+  [[nodiscard]] static wandering_curvature of(const rope_generator_config& c) {
+    return {c.curvature_correlation * (2 * c.rope_radius), c.curvature_spread};
+  }
+  /// Draws one attempt's shape (nothing to draw: the curvature is drawn step by step).
+  void begin(random_engine& /*rng*/, double /*length*/) {}
+  /// The curvature of the step of length `step` after the one of curvature `k_prev`.
+  template <class = void>
+  [[nodiscard]] double next(double k_prev, double /*s*/, double step, double kmax,
+                            random_engine& rng) const {
+    const double a = std::exp(-step / correlation);
+    const double k = a * k_prev + spread * kmax * std::sqrt(1 - a * a) * rng.normal();
+    return std::clamp(k, -kmax, kmax);
+  }
+};
+
+/// Shape policy of the rope walk for crossing-free starting layouts: per attempt, with chance
+/// `hairpin_chance` a hairpin (two legs side by side, joined by a half turn of radius drawn in
+/// [`hairpin_radius_min`, `hairpin_radius_max`] metres), else two to four arcs whose turns add
+/// up to 60°–250° (a J, U or C; one time in four alternating, an S). Not steered: the shape is
+/// drawn whole, placed in the region (centred, shifted by up to a quarter of the free room;
+/// it must fit in `fill` of the region's extent) and rejected on any wall or strand conflict.
+struct arc_shape {
+  static constexpr bool steered = false;
+  double hairpin_chance = 0.25;
+  double hairpin_radius_min = 0.04;  ///< metres
+  double hairpin_radius_max = 0.06;  ///< metres
+  double fill = 0.85;                ///< largest share of the region's extent the shape spans
+
+  /// Draws one attempt's shape for a rope of `length` (metres).
+  template <class = void>
+  void begin(random_engine& rng, double length) {
+    const double pi = std::numbers::pi;
+    pieces_.clear();
+    if (rng.chance(hairpin_chance)) {
+      const double rho = rng.uniform(hairpin_radius_min, hairpin_radius_max);
+      const double turn = rng.chance(0.5) ? pi : -pi;
+      const double legs = std::max(0.0, length - pi * rho);
+      const double l1 = legs * rng.uniform(0.35, 0.65);
+      const double bend1 = rng.uniform(-0.5, 0.5) / length;  // leg 1, then leg 2: a fixed order
+      const double bend2 = rng.uniform(-0.5, 0.5) / length;
+      pieces_ = {{l1, bend1}, {pi * rho, turn / (pi * rho)}, {legs - l1, bend2}};
+    } else {
+      const int k = rng.integer(2, 4);
+      std::vector<double> w(static_cast<std::size_t>(k));
+      double sw = 0;
+      for (double& x : w) sw += (x = rng.uniform(0.5, 1.5));
+      const double total = rng.uniform(60.0, 250.0) * pi / 180.0;
+      const bool s_shape = rng.chance(0.25);
+      for (int i = 0; i < k; ++i) {
+        const double l = length * w[static_cast<std::size_t>(i)] / sw;
+        const double turn = total * rng.uniform(0.3, 1.7) / k * (s_shape && i % 2 ? -1 : 1);
+        pieces_.emplace_back(l, turn / l);
+      }
+    }
+  }
+  /// The curvature of the drawn shape over the step [s, s + step] (at its middle), clamped.
+  template <class = void>
+  [[nodiscard]] double next(double /*k_prev*/, double s, double step, double kmax,
+                            random_engine& /*rng*/) const {
+    double at = s + 0.5 * step, k = 0;
+    for (const auto& [len, kappa] : pieces_) {
+      k = kappa;
+      if (at < len) break;
+      at -= len;
+    }
+    return std::clamp(k, -kmax, kmax);
+  }
+
+ private:
+  std::vector<std::pair<double, double>> pieces_;  // (length, curvature)
+};
+
 namespace detail::synth {
 
 [[noreturn]] inline void bad_config(const std::string& field, const std::string& why) {
@@ -81,19 +171,30 @@ namespace detail::synth {
 template <class = void>
 inline double lift_plateau(double radius, double angle) { return 2.0 * radius / std::sin(angle); }
 
-// The image area the centreline may use, as a convex quadrilateral in table coordinates.
+// The area the centreline may use, as a convex quadrilateral in table coordinates.
 struct region {
   std::array<Eigen::Vector2d, 4> c;
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   double orientation = 1;  // sign of the corners' winding
   Eigen::Vector2d lo = Eigen::Vector2d::Zero(), hi = Eigen::Vector2d::Zero();  // bbox
 
+  // The image area under `cam`, `inset_px` inside the image border.
   template <class = void>
   region(const camera& cam, int width, int height, double inset_px) {
     const double x0 = inset_px, y0 = inset_px, x1 = width - 1 - inset_px,
                  y1 = height - 1 - inset_px;
-    c = {cam.to_table({x0, y0}), cam.to_table({x1, y0}), cam.to_table({x1, y1}),
-         cam.to_table({x0, y1})};
+    set({cam.to_table({x0, y0}), cam.to_table({x1, y0}), cam.to_table({x1, y1}),
+         cam.to_table({x0, y1})});
+  }
+  // The table box [box_lo, box_hi].
+  template <class = void>
+  region(const Eigen::Vector2d& box_lo, const Eigen::Vector2d& box_hi) {
+    set({box_lo, Eigen::Vector2d(box_hi.x(), box_lo.y()), box_hi,
+         Eigen::Vector2d(box_lo.x(), box_hi.y())});
+  }
+  template <class = void>
+  void set(const std::array<Eigen::Vector2d, 4>& corners) {
+    c = corners;
     centre = 0.25 * (c[0] + c[1] + c[2] + c[3]);
     orientation = cross2(c[1] - c[0], c[2] - c[1]) >= 0 ? 1.0 : -1.0;
     lo = hi = c[0];
@@ -130,18 +231,37 @@ struct crossing_rec {
   bool first_upper;
 };
 
-// One attempt: a curvature-controlled walk that accepts approaches to earlier strands only as
-// clean transversal crossings (going straight through them), and otherwise backs up and turns
-// away. Returns false if the attempt has to be abandoned.
+// The rope's length: drawn at random (`length` 0: for `generate_rope`), or exactly `length`
+// metres in steps of at most `spacing` (0: half the rope radius).
+struct walk_length {
+  double length = 0;
+  double spacing = 0;
+};
+
+template <class = void>
+[[nodiscard]] inline double walk_step(const rope_generator_config& cfg, const walk_length& n) {
+  const double sp = n.spacing > 0 ? n.spacing : cfg.rope_radius / 2;
+  return n.length > 0 ? n.length / std::ceil(n.length / sp) : sp;
+}
+
+// The library's one random rope walk. One attempt (`run`): a centreline sampled every `step`
+// of arc length whose curvature `Policy` draws (`wandering_curvature`, `arc_shape`), that
+// accepts approaches to earlier strands only as clean transversal crossings (going straight
+// through them; at most `cfg.crossings`), and otherwise, if the policy is steered, backs up
+// and turns away, or else abandons the attempt. Returns false if the attempt has to be
+// abandoned.
+template <class Policy>
 class rope_walk {
  public:
-  template <class = void>
-  rope_walk(const rope_generator_config& cfg, const region& reg, random_engine& r)
+  rope_walk(const rope_generator_config& cfg, const region& reg, random_engine& r,
+            Policy policy = {}, walk_length length = {})
       : cfg_(cfg),
         reg_(reg),
         rng_(r),
+        policy_(std::move(policy)),
+        fixed_length_(length.length),
         w_(2 * cfg.rope_radius),
-        step_(cfg.rope_radius / 2),
+        step_(walk_step(cfg, length)),
         clear_(cfg.strand_clearance * w_),
         end_clear_(cfg.end_clearance * w_),
         sep_(cfg.crossing_separation * w_),
@@ -164,15 +284,21 @@ class rope_walk {
     max_len_ = 0.7 * area / clear_;
   }
 
-  template <class = void>
   bool run() {
-    reset();
+    if (!reset()) return false;
     const std::size_t max_steps = static_cast<std::size_t>(max_len_ / step_) + 10;
+    const std::size_t last = fixed_steps();
+    if (fixed_length_ > 0 && last + 1 >= max_steps) return false;  // cannot keep its clearance
     while (p_.size() < max_steps) {
       const std::size_t i = p_.size() - 1;
       const double s = arc(i);
-      if (static_cast<int>(xs_.size()) == cfg_.crossings && s >= target_end_ &&
-          s >= straight_until_ && end_ok(i))
+      if (fixed_length_ > 0 && i == last) {
+        if (end_ok(i)) return true;
+        if (!conflict(i, std::nullopt)) return false;
+        continue;
+      }
+      if (fixed_length_ <= 0 && static_cast<int>(xs_.size()) == cfg_.crossings &&
+          s >= target_end_ && s >= straight_until_ && end_ok(i))
         return true;
       if (!advance()) return false;
     }
@@ -192,11 +318,36 @@ class rope_walk {
   double ramp() const { return ramp_; }
 
  private:
-  template <class = void>
   double arc(std::size_t i) const { return static_cast<double>(i) * step_; }
+  std::size_t fixed_steps() const {
+    return static_cast<std::size_t>(std::llround(fixed_length_ / step_));
+  }
 
-  template <class = void>
-  void reset() {
+  // The next point from point p at heading phi along a step of curvature k (an arc's chord).
+  Eigen::Vector2d step_from(const Eigen::Vector2d& p, double phi, double k) const {
+    return p + step_ * heading(phi + 0.5 * k * step_);
+  }
+
+  // A policy that is not steered draws its whole shape first: the start that centres it in the
+  // region with a random shift, or nothing when it does not fit.
+  std::optional<Eigen::Vector2d> place(double phi0) {
+    Eigen::Vector2d p = Eigen::Vector2d::Zero(), lo = p, hi = p;
+    double phi = phi0, k = 0;
+    for (std::size_t i = 0; i < fixed_steps(); ++i) {
+      k = policy_.next(k, arc(i), step_, kmax_, rng_);
+      p = step_from(p, phi, k);
+      phi += k * step_;
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const Eigen::Vector2d room = reg_.hi - reg_.lo, size = hi - lo;
+    if (((size.array() > policy_.fill * room.array())).any()) return std::nullopt;
+    const double jx = rng_.uniform(-0.25, 0.25) * (room.x() - size.x());  // x, then y
+    const double jy = rng_.uniform(-0.25, 0.25) * (room.y() - size.y());
+    return Eigen::Vector2d(0.5 * (reg_.lo + reg_.hi) - 0.5 * (lo + hi) + Eigen::Vector2d(jx, jy));
+  }
+
+  bool reset() {
     p_.clear();
     phi_.clear();
     kappa_.clear();
@@ -206,27 +357,37 @@ class rope_walk {
     avoid_steps_ = 0;
     straight_until_ = -1;
     target_end_ = std::numeric_limits<double>::infinity();
-    // start well inside, so that the first bend fits
     Eigen::Vector2d p0;
-    for (int tries = 0;; ++tries) {
-      // Two draws in a fixed order (function arguments have none): y, then x.
-      const double y = rng_.uniform(reg_.lo.y(), reg_.hi.y());
-      const double x = rng_.uniform(reg_.lo.x(), reg_.hi.x());
-      p0 = Eigen::Vector2d(x, y);
-      if (reg_.inside(p0, std::min(2 * bend_, 0.25 * min_side_)) || tries > 1000) break;
+    double phi0 = 0;
+    if constexpr (Policy::steered) {
+      // start well inside, so that the first bend fits
+      for (int tries = 0;; ++tries) {
+        // Two draws in a fixed order (function arguments have none): y, then x.
+        const double y = rng_.uniform(reg_.lo.y(), reg_.hi.y());
+        const double x = rng_.uniform(reg_.lo.x(), reg_.hi.x());
+        p0 = Eigen::Vector2d(x, y);
+        if (reg_.inside(p0, std::min(2 * bend_, 0.25 * min_side_)) || tries > 1000) break;
+      }
+      phi0 = rng_.uniform(0, 2 * std::numbers::pi);
+      policy_.begin(rng_, fixed_length_);
+    } else {
+      phi0 = rng_.uniform(0, 2 * std::numbers::pi);
+      policy_.begin(rng_, fixed_length_);
+      const auto start = place(phi0);
+      if (!start) return false;
+      p0 = *start;
     }
     p_.push_back(p0);
-    phi_.push_back(rng_.uniform(0, 2 * std::numbers::pi));
+    phi_.push_back(phi0);
     kappa_.push_back(0);
     grid_.insert(0, p0);
-    if (cfg_.crossings == 0)
+    if (cfg_.crossings == 0 && fixed_length_ <= 0)
       target_end_ = rng_.uniform(0.7 * min_side_, std::min(2.5 * min_side_, 0.8 * max_len_));
+    return true;
   }
 
-  template <class = void>
   Eigen::Vector2d heading(double phi) const { return {std::cos(phi), std::sin(phi)}; }
 
-  template <class = void>
   bool advance() {
     const std::size_t i = p_.size() - 1;
     const double s = arc(i);
@@ -238,20 +399,19 @@ class rope_walk {
       k = avoid_sign_ * kmax_;
       --avoid_steps_;
     } else {
-      const double a = std::exp(-step_ / (cfg_.curvature_correlation * w_));
-      k = a * kappa_[i] + cfg_.curvature_spread * kmax_ * std::sqrt(1 - a * a) * rng_.normal();
-      k = std::clamp(k, -kmax_, kmax_);
+      k = policy_.next(kappa_[i], s, step_, kmax_, rng_);
     }
     // Walls: if the rope would leave the region within a U-turn's reach, turn inwards.
     const Eigen::Vector2d h = heading(phi_[i]);
     const double look = 2 * bend_ + 2 * step_;
-    if (!reg_.inside(p_[i] + look * h) || !reg_.inside(p_[i] + 0.5 * look * h)) {
+    if (Policy::steered &&
+        (!reg_.inside(p_[i] + look * h) || !reg_.inside(p_[i] + 0.5 * look * h))) {
       if (straight) return conflict(i, std::nullopt);
       k = (cross2(h, reg_.centre - p_[i]) >= 0 ? 1.0 : -1.0) * kmax_;
       avoid_steps_ = 0;
     }
     const double phi = phi_[i] + k * step_;
-    const Eigen::Vector2d pn = p_[i] + step_ * heading(phi_[i] + 0.5 * k * step_);
+    const Eigen::Vector2d pn = step_from(p_[i], phi_[i], k);
     if (!reg_.inside(pn)) return conflict(i, std::nullopt);
     const double sn = arc(i + 1);
     // Near points of earlier strands.
@@ -387,10 +547,10 @@ class rope_walk {
     return true;
   }
 
-  // Back up and steer away from the obstacle (a strand point, or the wall when none).
-  template <class = void>
+  // Back up and steer away from the obstacle (a strand point, or the wall when none); a policy
+  // that is not steered abandons the attempt instead.
   bool conflict(std::size_t i, std::optional<std::size_t> obstacle) {
-    if (++fails_ > 80) return false;
+    if (!Policy::steered || ++fails_ > 80) return false;
     const Eigen::Vector2d h = heading(phi_[i]);
     if (obstacle)
       avoid_sign_ = cross2(h, p_[*obstacle] - p_[i]) >= 0 ? -1.0 : 1.0;
@@ -433,6 +593,8 @@ class rope_walk {
   const rope_generator_config& cfg_;
   const region& reg_;
   random_engine& rng_;
+  Policy policy_;
+  double fixed_length_;
   double w_, step_, clear_, end_clear_, sep_, end_sep_, bend_, kmax_, ramp_, local_, local_end_,
       query_;
   double min_side_ = 0, max_len_ = 0;
@@ -461,7 +623,8 @@ inline void validate(const rope_generator_config& c) {
     bad_config("strand_clearance", "must be at least 1 rope width (strands must not touch)");
   if (!(c.end_clearance >= 1.0 && c.end_clearance < 50))
     bad_config("end_clearance", "must be at least 1 rope width");
-  if (!(c.min_bend_radius >= 0.5 * c.strand_clearance && c.min_bend_radius < 50))
+  // (a relative 1e-9 of slack: limits converted from metres to widths round)
+  if (!(c.min_bend_radius >= 0.5 * c.strand_clearance * (1 - 1e-9) && c.min_bend_radius < 50))
     bad_config("min_bend_radius",
                "must be at least strand_clearance / 2 (a U-turn must keep "
                "its strands apart)");
@@ -478,6 +641,57 @@ inline void validate(const rope_generator_config& c) {
                                           " widths for this min_crossing_angle and lift_ramp "
                                           "(two lift zones would overlap)");
   if (!(c.end_separation >= 1.0)) bad_config("end_separation", "must be at least 1 rope width");
+}
+
+/// Generator settings for a crossing-free rope given in metres: the rope's `radius`, the
+/// `clearance` between its strands and at its ends, its `min_bend_radius`, and `attempts`
+/// restarts; the rest default.
+template <class = void>
+[[nodiscard]] inline rope_generator_config crossing_free_config(double radius, double clearance,
+                                                                double min_bend_radius,
+                                                                int attempts) {
+  const double w = 2 * radius;
+  rope_generator_config c;
+  c.crossings = 0;
+  c.rope_radius = radius;
+  c.strand_clearance = clearance / w;
+  c.end_clearance = clearance / w;
+  c.min_bend_radius = min_bend_radius / w;
+  c.max_attempts = attempts;
+  return c;
+}
+
+/// A random crossing-free rope of exactly `length` metres inside the table box [lo, hi]: the
+/// plane points of its centreline from the start terminal, `length / ceil(length / spacing)`
+/// apart along it (`spacing` 0: half the rope radius), or `std::nullopt` if `cfg.max_attempts`
+/// attempts all failed. The one rope walk of `generate_rope` with `cfg.crossings` = 0 and the
+/// curvature `policy` draws (`wandering_curvature`, steered away from walls and strands, or
+/// `arc_shape`, a J/U/C/S or hairpin placed whole): the curvature stays within
+/// 1/`min_bend_radius`, strands farther apart along the rope than π/2 · `strand_clearance`
+/// stay `strand_clearance` apart (so the projection has no crossing) and each end keeps
+/// `end_clearance` from every other strand. Reproducible: the same `rng` state, config and
+/// policy give the same rope with every standard library; `rng` is advanced.
+/// @throws invalid_input for a bad config, a box narrower than four rope radii or a
+/// non-positive length (naming what is wrong).
+template <class Policy>
+[[nodiscard]] std::optional<std::vector<Eigen::Vector2d>> try_crossing_free_rope(
+    const rope_generator_config& cfg, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi,
+    double length, const Policy& policy, random_engine& rng, double spacing = 0) {
+  rope_generator_config c = cfg;
+  c.crossings = 0;
+  validate(c);
+  if (!(std::isfinite(length) && length > 0))
+    detail::raise<invalid_input>("try_crossing_free_rope: the length must be positive");
+  if (!(std::isfinite(spacing) && spacing >= 0 && spacing <= length / 8))
+    detail::raise<invalid_input>("try_crossing_free_rope: spacing must be in [0, length/8]");
+  if (!lo.allFinite() || !hi.allFinite() || !((hi - lo).minCoeff() > 4 * c.rope_radius))
+    detail::raise<invalid_input>(
+        "try_crossing_free_rope: the box must be finite and wider than four rope radii");
+  const detail::synth::region reg(lo, hi);
+  detail::synth::rope_walk<Policy> walk(c, reg, rng, policy, {length, spacing});
+  for (int attempt = 0; attempt < c.max_attempts; ++attempt)
+    if (walk.run()) return walk.points();
+  return std::nullopt;
 }
 
 /// A random rope in a `width` × `height` image under `cam`, with exactly `cfg.crossings`
@@ -514,7 +728,7 @@ template <class = void>
                                  " px does not fit in a " + std::to_string(width) + "x" +
                                  std::to_string(height) + " image");
   random_engine random(splitmix64(seed));  // the seed spread by splitmix64
-  rope_walk walk(cfg, reg, random);
+  rope_walk<wandering_curvature> walk(cfg, reg, random, wandering_curvature::of(cfg));
   generated_rope out;
   rope_centreline& c = out.centreline;
   const auto& p = walk.points();

@@ -6,12 +6,12 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
-#include <numbers>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "kpo/core/error.hpp"
+#include "kpo/core/random.hpp"
+#include "kpo/sim/rope_generator.hpp"
 
 namespace kpo {
 
@@ -28,14 +28,17 @@ struct random_rope_config {
   int max_attempts = 5000;     ///< draws before giving up
 };
 
-/// A smooth random curve of `length` (points `spacing` apart from the start terminal), inside
-/// the work area by `radius`, whose parts farther apart along the curve than 3·`clearance`
-/// stay `clearance` apart (so there are no crossings), at height `radius + drop_height`.
-/// Curvature is `1/min_bend_radius · tanh(Σ a_j sin(ω_j s + φ_j))` with four random modes.
-/// Reproducible: the same seed and config give the same curve (std::mt19937_64 bits mapped
-/// by hand, no std distributions).
+/// A smooth random curve of `length` (points `length / ceil(length / spacing)` apart from the
+/// start terminal), inside the work area by `radius`, whose parts farther apart along the curve
+/// than π/2 · `clearance` stay `clearance` apart (so there are no crossings; the ends too), at
+/// height `radius + drop_height`: the library's one rope walk (`try_crossing_free_rope`,
+/// kpo/sim/rope_generator.hpp) with its `wandering_curvature` (an Ornstein–Uhlenbeck
+/// curvature within 1/`min_bend_radius`, steered away from the area's walls and from the
+/// rope's own strands). Reproducible: the same seed and config give the same curve with every
+/// standard library (`random_engine` seeded with `splitmix64(seed)`).
 /// @throws invalid_input for a bad configuration (names the field) or when no curve fits
-/// within `max_attempts` draws.
+/// within `max_attempts` attempts.
+template <class = void>
 [[nodiscard]] inline std::vector<Eigen::Vector3d> random_rope(const random_rope_config& c,
                                                               std::uint64_t seed) {
   const auto bad = [](const char* f, const std::string& why) {
@@ -45,52 +48,30 @@ struct random_rope_config {
   if (!pos(c.length)) bad("length", "must be positive");
   if (!pos(c.radius)) bad("radius", "must be positive");
   if (!c.area_min.allFinite() || !c.area_max.allFinite() ||
-      !((c.area_max - c.area_min).minCoeff() > 4 * c.radius))
+      !((c.area_max - c.area_min).minCoeff() > 6 * c.radius))
     bad("area_max", "the work area must be finite and wider than the rope");
-  if (!pos(c.min_bend_radius)) bad("min_bend_radius", "must be positive");
-  if (!(std::isfinite(c.clearance) && c.clearance >= 2 * c.radius))
-    bad("clearance", "must be at least the rope diameter");
+  if (!(std::isfinite(c.clearance) && c.clearance >= 2 * c.radius && c.clearance < 100 * c.radius))
+    bad("clearance", "must be at least the rope diameter (and below 50 diameters)");
+  if (!(std::isfinite(c.min_bend_radius) && c.min_bend_radius >= 0.5 * c.clearance &&
+        c.min_bend_radius < 100 * c.radius))
+    bad("min_bend_radius", "must be at least clearance / 2 (and below 50 diameters)");
   if (!(std::isfinite(c.drop_height) && c.drop_height >= 0)) bad("drop_height", "must be >= 0");
   if (!pos(c.spacing) || c.spacing > c.length / 8) bad("spacing", "must be in (0, length/8]");
   if (c.max_attempts < 1) bad("max_attempts", "must be at least 1");
-  std::mt19937_64 bits(seed);
-  const auto uni = [&bits](double a, double b) {
-    return a + (b - a) * static_cast<double>(bits() >> 11) * 0x1.0p-53;
-  };
-  const int n = static_cast<int>(std::ceil(c.length / c.spacing));
-  const double ds = c.length / n, kmax = 1 / c.min_bend_radius;
-  const Eigen::Vector2d lo = c.area_min.array() + c.radius, hi = c.area_max.array() - c.radius;
-  const auto sep = static_cast<std::size_t>(std::ceil(3 * c.clearance / ds));
-  std::vector<Eigen::Vector2d> p(static_cast<std::size_t>(n) + 1);
-  for (int attempt = 0; attempt < c.max_attempts; ++attempt) {
-    double a[4], w[4], ph[4];
-    for (int j = 0; j < 4; ++j) {
-      a[j] = uni(-1.5, 1.5) / (j + 1);
-      w[j] = 2 * std::numbers::pi * (j + 1) * uni(0.5, 1.5) / c.length;
-      ph[j] = uni(0, 2 * std::numbers::pi);
-    }
-    p[0] = Eigen::Vector2d(uni(lo.x(), hi.x()), uni(lo.y(), hi.y()));
-    double heading = uni(0, 2 * std::numbers::pi);
-    bool ok = true;
-    for (int i = 1; i <= n && ok; ++i) {
-      const double s = (i - 0.5) * ds;
-      double f = 0;
-      for (int j = 0; j < 4; ++j) f += a[j] * std::sin(w[j] * s + ph[j]);
-      heading += kmax * std::tanh(f) * ds;
-      const auto ui = static_cast<std::size_t>(i);
-      p[ui] = p[ui - 1] + ds * Eigen::Vector2d(std::cos(heading), std::sin(heading));
-      ok = (p[ui].array() >= lo.array()).all() && (p[ui].array() <= hi.array()).all();
-      for (std::size_t k = 0; ok && k + sep <= ui; ++k) ok = (p[k] - p[ui]).norm() >= c.clearance;
-    }
-    if (!ok) continue;
-    std::vector<Eigen::Vector3d> out;
-    out.reserve(p.size());
-    for (const auto& q : p) out.emplace_back(q.x(), q.y(), c.radius + c.drop_height);
-    return out;
-  }
-  detail::raise<invalid_input>("random_rope: no curve of length " + std::to_string(c.length) +
-                               " m fits the work area in " + std::to_string(c.max_attempts) +
-                               " attempts (seed " + std::to_string(seed) + ")");
+  const rope_generator_config g =
+      crossing_free_config(c.radius, c.clearance, c.min_bend_radius, c.max_attempts);
+  random_engine rng(splitmix64(seed));
+  const Eigen::Vector2d inset = Eigen::Vector2d::Constant(c.radius);
+  const auto p = try_crossing_free_rope(g, c.area_min + inset, c.area_max - inset, c.length,
+                                        wandering_curvature::of(g), rng, c.spacing);
+  if (!p)
+    detail::raise<invalid_input>("random_rope: no curve of length " + std::to_string(c.length) +
+                                 " m fits the work area in " + std::to_string(c.max_attempts) +
+                                 " attempts (seed " + std::to_string(seed) + ")");
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(p->size());
+  for (const auto& q : *p) out.emplace_back(q.x(), q.y(), c.radius + c.drop_height);
+  return out;
 }
 
 }  // namespace kpo
