@@ -24,12 +24,22 @@ TEST_CASE("Exact K-data of random demonstrations give exactly the generated plan
   const kpo::demonstration_options o;
   // Exact K-data: the parameters must come out much tighter than the vision's tolerances.
   const kpo::parameter_tolerance tight{0.01, 5.0, 0.005};
-  // Two demonstrations of each length 1..6. (Seed 101 is avoided: the generator finds no
-  // 6-step demonstration for it, see docs/planning.md, Known limits.)
-  for (std::uint32_t seed = 102; seed < 114; ++seed) {
+  // Twelve demonstrations, seed i of 1 + i mod 6 steps. The generator may find no room for six
+  // steps (docs/planning.md, Known limits): such a seed is skipped and replaced by the next one,
+  // as in example_31_planning_acceptance; shorter demonstrations must always be found.
+  int made = 0;
+  for (std::uint32_t seed = 102; made < 12 && seed < 150; ++seed) {
     const int steps = 1 + static_cast<int>(seed % 6);
     CAPTURE(seed, steps);
-    const kpo::demonstration d = kpo::random_demonstration(steps, o, seed);
+    kpo::demonstration d;
+    try {
+      d = kpo::random_demonstration(steps, o, seed);
+    } catch (const kpo::invalid_input& e) {
+      if (steps < 6) throw;
+      CHECK_THAT(e.what(), Catch::Contains("fits the table"));
+      continue;
+    }
+    ++made;
     const auto r = kpo::plan_from_kdata(kdata_of(d));
     REQUIRE(r.ok());
     CHECK(kpo::plan_mismatch(r.plan, d, tight).value_or("") == "");
@@ -39,6 +49,7 @@ TEST_CASE("Exact K-data of random demonstrations give exactly the generated plan
     REQUIRE(r.plan.knot);
     CHECK(*r.plan.knot == *kpo::over_closure_knot(d.states.back().p));
   }
+  CHECK(made == 12);
 }
 
 TEST_CASE("The start terminal is tracked when frames are traced from either end",
