@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,14 +48,14 @@ int main(int argc, char** argv) {
     // The generator gives up when it finds no room on the table for n steps of this rope
     // (it happens for some 6-step seeds): such a seed is skipped, counted, and replaced by the
     // next one, so that COUNT demonstrations are planned.
-    kpo::demonstration d;
-    try {
-      d = kpo::random_demonstration(n, o, seed);
-    } catch (const kpo::invalid_input& e) {
-      std::cout << "seed " << seed << " skipped: " << e.what() << '\n';
+    const std::optional<kpo::demonstration> found = kpo::try_random_demonstration(n, o, seed);
+    if (!found) {
+      std::cout << "seed " << seed << " skipped: no demonstration of " << n
+                << " steps fits the table\n";
       ++skipped;
       continue;
     }
+    const kpo::demonstration& d = *found;
     ++i;
     for (const auto& s : d.steps) ++kinds[static_cast<int>(s.kind)];
     const auto rendered = kpo::render_demonstration(d, renderer, 100 * seed);

@@ -2,6 +2,7 @@
 // exactly the generated plans; tracking of the start terminal; frames with the same topology
 // are one state; an unexplained step is reported with both states.
 #include <catch2/catch.hpp>
+#include <optional>
 
 #include "kpo/geometry/kdata_ops.hpp"
 #include "kpo/planning/plan_from_frames.hpp"
@@ -31,14 +32,12 @@ TEST_CASE("Exact K-data of random demonstrations give exactly the generated plan
   for (std::uint32_t seed = 102; made < 12 && seed < 150; ++seed) {
     const int steps = 1 + static_cast<int>(seed % 6);
     CAPTURE(seed, steps);
-    kpo::demonstration d;
-    try {
-      d = kpo::random_demonstration(steps, o, seed);
-    } catch (const kpo::invalid_input& e) {
-      if (steps < 6) throw;
-      CHECK_THAT(e.what(), Catch::Contains("fits the table"));
+    const std::optional<kpo::demonstration> found = kpo::try_random_demonstration(steps, o, seed);
+    if (!found) {
+      REQUIRE(steps == 6);
       continue;
     }
+    const kpo::demonstration& d = *found;
     ++made;
     const auto r = kpo::plan_from_kdata(kdata_of(d));
     REQUIRE(r.ok());

@@ -4,6 +4,7 @@
 #include "kpo/sim/demonstration.hpp"
 
 #include <catch2/catch.hpp>
+#include <optional>
 #include <cmath>
 
 #include "kpo/geometry/centreline.hpp"
@@ -105,14 +106,12 @@ TEST_CASE("Random demonstrations: every step is the move it was built as",
   for (std::uint32_t seed = 0; made < 18 && seed < 60; ++seed) {
     const int steps = 1 + static_cast<int>(seed % 6);
     CAPTURE(seed, steps);
-    kpo::demonstration d;
-    try {
-      d = kpo::random_demonstration(steps, o, seed);
-    } catch (const kpo::invalid_input& e) {
-      if (steps < 6) throw;
-      CHECK_THAT(e.what(), Catch::Contains("fits the table"));
+    const std::optional<kpo::demonstration> found = kpo::try_random_demonstration(steps, o, seed);
+    if (!found) {
+      REQUIRE(steps == 6);
       continue;
     }
+    const kpo::demonstration& d = *found;
     ++made;
     int topological = 0;
     for (const auto& s : d.steps) {

@@ -431,11 +431,12 @@ class demonstration_builder {
 /// in. Deterministic in `seed` with every standard library and compiler (`random_engine`, no
 /// standard distributions). When the rope runs out of room before `steps` steps, it starts
 /// again from another random rope.
-/// @throws invalid_input if `steps` < 0, or no demonstration was found in 200 restarts.
+/// Nothing when no demonstration was found in 200 restarts (long demonstrations on a short rope:
+/// docs/planning.md#known-limits); `random_demonstration` reports that by name instead.
+/// @throws invalid_input if `steps` < 0.
 template <class = void>
-[[nodiscard]] inline demonstration random_demonstration(int steps,
-                                                        const demonstration_options& options,
-                                                        random_seed seed) {
+[[nodiscard]] inline std::optional<demonstration> try_random_demonstration(
+    int steps, const demonstration_options& options, random_seed seed) {
   if (steps < 0) detail::raise<invalid_input>("random_demonstration: negative step count");
   random_engine outer(seed);
   for (int restart = 0; restart < 200; ++restart) {
@@ -469,6 +470,16 @@ template <class = void>
     }
     if (done == steps) return b->result();
   }
+  return std::nullopt;
+}
+
+/// `try_random_demonstration`, with no demonstration found an error.
+/// @throws invalid_input if `steps` < 0, or no demonstration was found in 200 restarts.
+template <class = void>
+[[nodiscard]] inline demonstration random_demonstration(int steps,
+                                                        const demonstration_options& options,
+                                                        random_seed seed) {
+  if (auto d = try_random_demonstration(steps, options, seed)) return *std::move(d);
   detail::raise<invalid_input>("random_demonstration: no demonstration of " +
                                std::to_string(steps) + " steps fits the table");
 }
