@@ -3,8 +3,8 @@
 // aside, the main arm drags the terminal at table level through C to D and goes home, the
 // helper lays the strand back over C. Read from the simulator's centre line, the rope then has
 // exactly one new crossing, the terminal under the strand, and the rope stayed whole.
-// Hidden ([.]) for now: planning passes, but execution is refused at the main arm's release —
-// its open fingers touch the table (1.7 mm) on the way up and home (docs/manipulation.md).
+// Regression: execution was refused at the main arm's release — its open fingers touched the
+// table on the way home, a joint line that dipped 9 cm (docs/manipulation.md#the-way-home).
 #include <catch2/catch.hpp>
 
 #include "kpo/geometry/centreline.hpp"
@@ -19,7 +19,7 @@ using namespace kpo::test_mj;
 
 TEST_CASE("mujoco under-crossing: the library's lift-and-swing-aside choreography passes the "
           "terminal under the strand",
-          "[.][mujoco]") {
+          "[mujoco]") {
   const workcell cell = default_workcell();
   mujoco_world w;
   w.place_rope(c_shape());
@@ -61,4 +61,26 @@ TEST_CASE("mujoco under-crossing: the library's lift-and-swing-aside choreograph
   const rope_integrity& ri = w.run_integrity();
   CAPTURE(ri.min_gap_radii, ri.length_error, ri.overflow);
   CHECK(ri.ok());
+}
+
+// Regression: the cause of the refusal above. The main arm's configuration at the under-crossing's
+// release (as planned from upright joints) and the workcell's home differ in arm angle; the
+// straight joint line between them dipped the hand 9 cm (a rise of 15 cm first still left the
+// fingers 3 mm in the table). The way home keeps the hand above the floor now.
+TEST_CASE("mujoco under-crossing: the way home from the release keeps the hand above the table",
+          "[mujoco]") {
+  const workcell cell = default_workcell();
+  const auto& arm = cell.arm(arm_id::main);
+  Eigen::VectorXd q(7);
+  q << -0.556, 0.922, 0.422, 1.627, -0.526, 0.707, -1.445;  // 5 cm above D, hand down
+  const motion_options opt;
+  REQUIRE(detail::hand_low(arm.model, q, opt.hand_radius) > 0.04);
+  const joint_trajectory bare = detail::joint_line(q, arm.home, opt.path.max_joint_step);
+  CHECK(detail::line_low(arm.model, bare, opt.hand_radius) < 0);  // through the table
+  const joint_trajectory home = detail::clear_joint_move(arm.model, q, arm.home, opt);
+  CHECK(home.q.front() == q);
+  CHECK((home.q.back() - arm.home).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK(detail::line_low(arm.model, home, opt.hand_radius) >= opt.transit_floor - 1e-4);
+  for (std::size_t k = 0; k + 1 < home.q.size(); ++k)
+    CHECK((home.q[k + 1] - home.q[k]).cwiseAbs().maxCoeff() <= opt.path.max_joint_step + 1e-9);
 }

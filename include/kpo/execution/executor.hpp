@@ -196,7 +196,8 @@ struct workcell_planner {
   [[nodiscard]] joint_trajectory retreat(arm_id arm, const Eigen::VectorXd& q) const {
     const Eigen::VectorXd& home = cell.arm(arm).home;
     if (home.size() != q.size() || (home - q).cwiseAbs().maxCoeff() < 1e-9) return {};
-    joint_trajectory t = detail::joint_line(q, home, options.motion.path.max_joint_step);
+    // Not a bare joint line: from near the table it may dip through it (docs/manipulation.md).
+    joint_trajectory t = detail::clear_joint_move(cell.arm(arm).model, q, home, options.motion);
     detail::time_from_speeds(t, cell.arm(arm).model.max_speeds(), options.motion.path);
     return t;
   }

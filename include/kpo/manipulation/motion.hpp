@@ -31,6 +31,13 @@ struct motion_options {
   /// After its last command an arm returns to its home joints (a joint-space move), out of the
   /// other arm's way and out of the camera's view.
   bool return_home = true;
+  /// The joint-space moves (from the present joints to the path, and home) keep the hand's
+  /// lowest point (the tool centre point less `hand_radius` times the sine of the hand's tilt)
+  /// this high above the table [m], or no lower than the move's lower end; a line that dips
+  /// below it is replaced by a straight rise from its lower end and the line from there
+  /// (`detail::clear_joint_move`, docs/manipulation.md#the-way-home).
+  double transit_floor = 0.02;
+  double hand_radius = 0.03;  ///< the hand's reach about the tool axis [m]
   joint_path_options path;  ///< sampling, continuity and speeds of the joint paths
   /// The smallest gap the two arms' capsules may leave between them [m]: a motion that comes
   /// closer is not `ok()` (docs/manipulation.md#clearance). Negative only in tests of other
@@ -285,6 +292,61 @@ inline joint_trajectory joint_line(const Eigen::VectorXd& a, const Eigen::Vector
   for (int j = 0; j <= m; ++j) t.q.push_back(a + (b - a) * (static_cast<double>(j) / m));
   return t;
 }
+// The lowest point of the hand at joints q (see `motion_options::transit_floor`).
+template <class = void>
+inline double hand_low(const pa10& model, const Eigen::VectorXd& q, double hand_radius) {
+  const Eigen::Isometry3d f = model.forward(q);
+  const double c = f.linear()(2, 2);
+  return f.translation().z() - hand_radius * std::sqrt(std::max(0.0, 1 - c * c));
+}
+// The lowest hand point along a joint-space line (its samples and their midpoints).
+template <class = void>
+inline double line_low(const pa10& model, const joint_trajectory& t, double hand_radius) {
+  double lo = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < t.q.size(); ++k) {
+    lo = std::min(lo, hand_low(model, t.q[k], hand_radius));
+    if (k + 1 < t.q.size()) lo = std::min(lo, hand_low(model, (t.q[k] + t.q[k + 1]) / 2, hand_radius));
+  }
+  return lo;
+}
+// A joint-space move from `low` (an arm's configuration near the table) to `other` that keeps
+// the hand above `opt.transit_floor` (or above its start, if lower). The straight joint line
+// between two configurations of different arm angle leaves the hand's height: measured on the
+// way home after an under-crossing, the hand dipped 9 cm below its start (through the table)
+// whatever the retreat height up to 15 cm. When the line dips, the hand first rises straight up
+// from `low` (5 cm steps, up to 40 cm; IK every centimetre seeded from the previous sample) and
+// the line starts from there; the first rise whose line clears is taken, else the one whose
+// line comes lowest the least.
+template <class = void>
+inline joint_trajectory clear_joint_move(const pa10& model, const Eigen::VectorXd& low,
+                                         const Eigen::VectorXd& other, const motion_options& opt) {
+  const double step = opt.path.max_joint_step;
+  joint_trajectory line = joint_line(low, other, step);
+  const double floor =
+      std::min({opt.transit_floor, hand_low(model, low, opt.hand_radius), hand_low(model, other, opt.hand_radius)}) - 1e-4;
+  double best_low = line_low(model, line, opt.hand_radius);
+  if (best_low >= floor || low.size() != 7) return line;
+  joint_trajectory best = line;
+  const Eigen::Isometry3d p0 = model.forward(low);
+  std::vector<Eigen::VectorXd> rise{low};
+  for (int cm = 1; cm <= 40; ++cm) {
+    Eigen::Isometry3d p = p0;
+    p.translation().z() += 0.01 * cm;
+    const srs_ik_result r = model.solve(p, rise.back());
+    if (!r.ok() || (r.q - rise.back()).cwiseAbs().maxCoeff() > step) break;
+    rise.push_back(r.q);
+    if (cm % 5 != 0) continue;
+    const joint_trajectory rest = joint_line(rise.back(), other, step);
+    const double lo = line_low(model, rest, opt.hand_radius);
+    if (lo > best_low) {
+      best_low = lo;
+      best.q = rise;
+      best.q.insert(best.q.end(), rest.q.begin() + 1, rest.q.end());
+    }
+    if (lo >= floor) break;
+  }
+  return best;
+}
 // Samples [from, to] of `t`, re-timed from zero, waypoints dropped.
 template <class = void>
 inline joint_trajectory slice(const joint_trajectory& t, std::size_t from, std::size_t to) {
@@ -308,12 +370,13 @@ struct arm_motion {
 template <class = void>
 inline joint_trajectory full_trajectory(const workcell_arm<pa10>& arm, const Eigen::VectorXd& present,
                                         const joint_trajectory& path, const motion_options& opt) {
-  joint_trajectory t = joint_line(present, path.q.front(), opt.path.max_joint_step);
+  joint_trajectory t = clear_joint_move(arm.model, path.q.front(), present, opt);
+  std::reverse(t.q.begin(), t.q.end());
   const std::size_t shift = t.q.size() - 1;
   t.q.insert(t.q.end(), path.q.begin() + 1, path.q.end());
   for (const std::size_t w : path.waypoints) t.waypoints.push_back(w + shift);
   if (opt.return_home) {
-    const joint_trajectory home = joint_line(path.q.back(), arm.home, opt.path.max_joint_step);
+    const joint_trajectory home = clear_joint_move(arm.model, path.q.back(), arm.home, opt);
     t.q.insert(t.q.end(), home.q.begin() + 1, home.q.end());
   }
   return t;
