@@ -39,8 +39,10 @@ TEST_CASE("mujoco under-crossing: the library's lift-and-swing-aside choreograph
   pl.states.resize(2);
   pl.steps.push_back({{}, c});
   const centreline_heights heights{before};
+  step_options so;
+  so.motion.transit_floor = 0.02;  // the way home keeps the hand above the table
   const step_plan sp = plan_step_motion(pl, 1, present, heights, cell, w.joints(arm_id::main),
-                                        w.joints(arm_id::helper));
+                                        w.joints(arm_id::helper), so);
   INFO(sp.failure());
   REQUIRE(sp.ok());
   CHECK(std::min(sp.motion.clearance.min_link, sp.motion.clearance.min_hand) >= 0.02);
@@ -73,7 +75,8 @@ TEST_CASE("mujoco under-crossing: the way home from the release keeps the hand a
   const auto& arm = cell.arm(arm_id::main);
   Eigen::VectorXd q(7);
   q << -0.556, 0.922, 0.422, 1.627, -0.526, 0.707, -1.445;  // 5 cm above D, hand down
-  const motion_options opt;
+  motion_options opt;
+  opt.transit_floor = 0.02;
   REQUIRE(detail::hand_low(arm.model, q, opt.hand_radius) > 0.04);
   const joint_trajectory bare = detail::joint_line(q, arm.home, opt.path.max_joint_step);
   CHECK(detail::line_low(arm.model, bare, opt.hand_radius) < 0);  // through the table

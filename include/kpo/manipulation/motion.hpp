@@ -35,8 +35,9 @@ struct motion_options {
   /// lowest point (the tool centre point less `hand_radius` times the sine of the hand's tilt)
   /// this high above the table [m], or no lower than the move's lower end; a line that dips
   /// below it is replaced by a straight rise from its lower end and the line from there
-  /// (`detail::clear_joint_move`, docs/manipulation.md#the-way-home).
-  double transit_floor = 0.02;
+  /// (`detail::clear_joint_move`, docs/manipulation.md#the-way-home). Off by default (−∞) until
+  /// the rise is chosen against the arms' clearance too; 0.02 is the measured working value.
+  double transit_floor = -std::numeric_limits<double>::infinity();
   double hand_radius = 0.03;  ///< the hand's reach about the tool axis [m]
   joint_path_options path;  ///< sampling, continuity and speeds of the joint paths
   /// The smallest gap the two arms' capsules may leave between them [m]: a motion that comes
