@@ -703,6 +703,9 @@ inline joint_trajectory clear_joint_move(const pa10& model, const Eigen::VectorX
                                          const Eigen::VectorXd& other, const motion_options& opt) {
   const double step = opt.path.max_joint_step;
   joint_trajectory line = joint_line(low, other, step);
+  // The check off (the default, −∞): the bare line, without the forward kinematics of every
+  // sample that measuring it would cost each step.
+  if (!(opt.transit_floor > -std::numeric_limits<double>::infinity())) return line;
   const double floor =
       std::min({opt.transit_floor, hand_low(model, low, opt.hand_radius), hand_low(model, other, opt.hand_radius)}) - 1e-4;
   double best_low = line_low(model, line, opt.hand_radius);
