@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include "kpo/geometry/kdata_ops.hpp"
@@ -188,6 +189,28 @@ TEST_CASE("strand images: bad configurations are refused by name", "[vision][gen
                   kpo::invalid_input);
 }
 
+namespace {
+
+// Frame i of example_23_strand_acceptance (`testing::strand_acceptance_config`/`seed`), its
+// camera, and the pipeline options the count reads it with (the start terminal from the truth).
+struct acceptance_frame {
+  kpo::camera cam;
+  kpo::testing::strand_image image;
+  kpo::pipeline_options opt;
+};
+
+acceptance_frame acceptance_frame_of(int i) {
+  const kpo::testing::strand_image_config cfg = kpo::testing::strand_acceptance_config(i);
+  acceptance_frame f{kpo::testing::strand_image_camera(cfg), {}, {}};
+  auto g = kpo::testing::try_strand_image(cfg, kpo::testing::strand_acceptance_seed(i), f.cam);
+  REQUIRE(g);
+  f.image = std::move(*g);
+  f.opt.start = f.image.truth_kdata.points.front().table;
+  return f;
+}
+
+}  // namespace
+
 // Frames example_23_strand_acceptance misread before stage 9 refused near-ties (docs/vision.md,
 // stage 9): frames 249 and 389 took a contact band for a shallow crossing whose two "strands"
 // are one rope high (0.03 and 0.09 widths apart). Each must now be read exactly or rejected by
@@ -195,13 +218,11 @@ TEST_CASE("strand images: bad configurations are refused by name", "[vision][gen
 TEST_CASE("strand images: the misread frames of the acceptance count are rejected by name",
           "[vision][generator][regression]") {
   for (const int i : {249, 389}) {
-    const kpo::testing::strand_image_config cfg = kpo::testing::strand_acceptance_config(i);
-    const kpo::camera cam = kpo::testing::strand_image_camera(cfg);
-    const auto g = kpo::testing::try_strand_image(cfg, kpo::testing::strand_acceptance_seed(i), cam);
-    REQUIRE(g);
     CAPTURE(i);
-    kpo::pipeline_options opt;
-    opt.start = g->truth_kdata.points.front().table;
+    const acceptance_frame f = acceptance_frame_of(i);
+    const kpo::camera& cam = f.cam;
+    const kpo::testing::strand_image* g = &f.image;
+    kpo::pipeline_options opt = f.opt;
     try {
       const kpo::kdata k = kpo::extract_kdata(g->image.view(), cam, opt);
       CHECK(kpo::kdata_to_pdata(k) == g->truth_pdata);
@@ -221,13 +242,11 @@ TEST_CASE("strand images: the misread frames of the acceptance count are rejecte
 TEST_CASE("strand images: a crossing beside a hole in the mask is placed where the strands cross",
           "[vision][generator][regression]") {
   for (const int i : {83, 101, 345}) {
-    const kpo::testing::strand_image_config cfg = kpo::testing::strand_acceptance_config(i);
-    const kpo::camera cam = kpo::testing::strand_image_camera(cfg);
-    const auto g = kpo::testing::try_strand_image(cfg, kpo::testing::strand_acceptance_seed(i), cam);
-    REQUIRE(g);
     CAPTURE(i);
-    kpo::pipeline_options opt;
-    opt.start = g->truth_kdata.points.front().table;
+    const acceptance_frame f = acceptance_frame_of(i);
+    const kpo::camera& cam = f.cam;
+    const kpo::testing::strand_image* g = &f.image;
+    kpo::pipeline_options opt = f.opt;
     const kpo::pipeline_stages st = kpo::extract_kdata_stages(g->image.view(), cam, opt);
     CHECK(kpo::kdata_to_pdata(st.result) == g->truth_pdata);
     REQUIRE(st.heights.size() == st.rope.crossings.size());
@@ -249,12 +268,10 @@ TEST_CASE("stage 9 refuses a height difference under its minimum by name",
   // Frame 389 of the acceptance count: two strands lie in contact and the band is taken for a
   // shallow crossing whose two "strands" are one rope high. With no minimum the near-tie is
   // guessed (and wrongly); the default minimum, 0.1 rope widths, refuses it by name.
-  const kpo::testing::strand_image_config cfg = kpo::testing::strand_acceptance_config(389);
-  const kpo::camera cam = kpo::testing::strand_image_camera(cfg);
-  const auto g = kpo::testing::try_strand_image(cfg, kpo::testing::strand_acceptance_seed(389), cam);
-  REQUIRE(g);
-  kpo::pipeline_options opt;
-  opt.start = g->truth_kdata.points.front().table;
+  const acceptance_frame f = acceptance_frame_of(389);
+  const kpo::camera& cam = f.cam;
+  const kpo::testing::strand_image* g = &f.image;
+  kpo::pipeline_options opt = f.opt;
   opt.vertical.min_lift = 0;
   CHECK(kpo::kdata_to_pdata(kpo::extract_kdata(g->image.view(), cam, opt)) != g->truth_pdata);
   opt.vertical.min_lift = kpo::vertical_options{}.min_lift;
